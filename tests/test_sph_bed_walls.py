@@ -62,7 +62,9 @@ def test_bed_at_24_across_runs_at_the_case_velocity(geometry):
     # the body force that gives U = 1e-3 m/s in this SPH bed: rho g = mu U / k with the
     # k of this bed measured with the fix (g = 1 m/s^2, 40 steps: k = 1.41e-11 m^2)
     g = CASE.viscosity * CASE.superficial_velocity / (1.41e-11 * CASE.density)
-    sim = bed(geometry, g, velocity_scale, **BED_SPH_PARAMETERS)
+    # moving particles (the seed's Lagrangian scheme), which the beds ran with until
+    # fixed_particles: stable at this velocity, though drifting
+    sim = bed(geometry, g, velocity_scale, **{**BED_SPH_PARAMETERS, "fixed_particles": False})
     steps = 40
     sim.run(max_steps=steps, progress=False)  # raises SimulationDiverged on failure
     assert sim.state.step == steps
@@ -107,7 +109,8 @@ def test_fixed_particles_hold_the_bed_flow_that_moving_particles_lose(geometry):
     porosity = geometry.packing.porosity()
     velocity_scale = 3.0 * CASE.superficial_velocity / porosity
     g = CASE.viscosity * CASE.superficial_velocity / (1.41e-11 * CASE.density)
-    sim = bed(geometry, g, velocity_scale, **BED_SPH_PARAMETERS, fixed_particles=True)
+    assert BED_SPH_PARAMETERS["fixed_particles"]  # the beds' configuration
+    sim = bed(geometry, g, velocity_scale, **BED_SPH_PARAMETERS)
     sim.run(max_steps=20, progress=False)  # relax_particles first, then fixed
     start = sim.state.positions.copy()
     u20 = sim.superficial_velocity()[2] * 4 / math.pi

@@ -110,6 +110,20 @@ the run is stable but the density spreads by ~0.1 % per step (0.938-1.055 rho0 a
 60), particles reach 0.17 L0 into solids and U drifts from 1.03e-3 to 0.81e-3 m/s by
 step 60, so the tiers keep BED_SUPERFICIAL_VELOCITY = 1e-4 m/s (validation/campaign.py)
 until that drift is understood.
+
+Fixed particles (``SPHParameters.fixed_particles``, in BED_SPH_PARAMETERS since
+2026-12-14). The drift above, and the D/dp = 15.1 bed whose Darcy fit had R^2 = 0.46 at
+32 across (U fell by 6 % over 350 steps while the summation-density spread grew from
+0.18 % to 0.72 % of rho0), come from the particles moving through a flow that should be
+steady; a steady Stokes flow does not depend on where the particles sit, so the beds are
+run with the particles held where the initial relaxation leaves them. Measured on the
+resolution-study bed (validation.campaign.BED_STUDY, D/dp = 5.2, 75 spheres, U = 1e-4
+m/s; four steady runs each, 1 thread): k = 1.5003e-11 / 1.0014e-11 / 6.933e-12 m^2 at
+24 / 32 / 40 across, against 1.499e-11 / 1.002e-11 / 6.94e-12 with moving particles
+(0.1 % apart at most: at 1e-4 m/s the moving beds had not drifted yet); D/dp = 15.1 at 32
+across: R^2 = 0.99999999999 and k = 6.771e-12 m^2 (426 s against 955 s moving); at the
+case velocity 1e-3 m/s, n = 24, U is constant to 5 digits from step 20 on
+(tests/test_sph_bed_walls.py).
 """
 
 from __future__ import annotations
@@ -179,8 +193,9 @@ def step_caps(n_across: int) -> tuple[int | None, int | None]:
 #: fluid where it lies in the fluid, dummies where it lies in a solid, so every particle
 #: starts with the summation density rho0 (measured: 1000.1 kg/m^3 for all particles at
 #: D/dp = 5.2, n = 24) and no particle closer than L0 to a dummy, where eq 30 (cut-off
-#: L0) starts to act.
-BED_SPH_PARAMETERS = {"wall_model": "dummy", "wall_gap": 0.0}
+#: L0) starts to act. ``fixed_particles``: Eulerian steps (the bed flows are creeping,
+#: Re_p ~ 4e-3): see "Fixed particles" above.
+BED_SPH_PARAMETERS = {"wall_model": "dummy", "wall_gap": 0.0, "fixed_particles": True}
 
 
 def tube_superficial_velocity(box_superficial_velocity, tube_diameter: float):
