@@ -77,7 +77,8 @@ def plane_channel(n_across, height=1e-3, body_acceleration=1e-4, density=1000.0,
 
 def sphere_in_periodic_cell(n_across, cell_length=200e-6, sphere_diameter=100e-6,
                             reynolds=0.01, density=1000.0, viscosity=1e-3,
-                            expected_drag_factor=2.8419, hold_flow_rate=False, **params):
+                            expected_drag_factor=2.8419, hold_flow_rate=False, spheres_per_side=1,
+                            **params):
     """The seed's Table 1 benchmark: a sphere in a triply periodic cube, body-force driven.
 
     ``n_across`` particles along the cell edge (the seed's L0 = 6.25 um is n = 32). The body
@@ -87,9 +88,18 @@ def sphere_in_periodic_cell(n_across, cell_length=200e-6, sphere_diameter=100e-6
     ``hold_flow_rate`` the superficial velocity is held at that of ``reynolds`` exactly and
     the body force follows (``Simulation(target_superficial_velocity=...)``), which
     removes the slow k / nu approach of the mean flow.
+
+    ``spheres_per_side`` > 1 puts that many cells along each edge of the periodic box (a
+    simple cubic array of spheres_per_side^3 spheres; the flow, and K, are those of one
+    cell): a cell of fewer particles than the neighbour search's minimum period (2 x (3 h
+    + skin), ~10 spacings) can then still be run, which is what a sphere resolved by only a
+    few particles, as in the packed beds, needs.
     """
-    if not n_across >= 8:
-        raise ValueError(f"n_across must be at least 8, got {n_across}")
+    if not (isinstance(spheres_per_side, int) and spheres_per_side >= 1):
+        raise ValueError(f"spheres_per_side must be a positive integer, got {spheres_per_side!r}")
+    if not (n_across >= 4 and n_across * spheres_per_side >= 8):
+        raise ValueError(f"n_across must be at least 4 and n_across x spheres_per_side at least 8, got "
+                         f"{n_across} x {spheres_per_side}")
     if not 0 < sphere_diameter < cell_length:
         raise ValueError(
             f"sphere_diameter must lie in (0, cell_length = {cell_length:g}), got {sphere_diameter}")
@@ -98,8 +108,10 @@ def sphere_in_periodic_cell(n_across, cell_length=200e-6, sphere_diameter=100e-6
     a = 0.5 * sphere_diameter
     speed = reynolds * viscosity / (density * sphere_diameter)
     pressure_gradient = expected_drag_factor * 6 * math.pi * viscosity * a * speed / cell_length ** 3
-    centre = (0.5 * cell_length,) * 3
-    domain = Domain((0.0,) * 3, (cell_length,) * 3, (True,) * 3, (Ball(centre, a),))
+    k = spheres_per_side
+    balls = tuple(Ball(((i + 0.5) * cell_length, (j + 0.5) * cell_length, (m + 0.5) * cell_length), a)
+                  for i in range(k) for j in range(k) for m in range(k))
+    domain = Domain((0.0,) * 3, (k * cell_length,) * 3, (True,) * 3, balls)
     return Simulation(domain, FluidProperties(density, viscosity),
                       SPHParameters(cell_length / n_across, **params),
                       (pressure_gradient / density, 0.0, 0.0), velocity_scale=3 * speed,
