@@ -52,6 +52,22 @@ not in its asymptotic range at 48 across (k falls as n^-1.4 ... n^-1.7 between n
 and must level off near the FEM value), so at the seed's 32 across its discretisation
 error is a factor of 5, not a few per cent. The paper tier runs this study
 (claim sph-bed-k-vs-fem).
+
+The beds' parameters since 2026-12-14 (validation.bed_runs.BED_SPH_PARAMETERS: fixed
+particles, h = L0 instead of 1.5 L0, dummy velocities interpolated at their images; why:
+benchmarks/sph_dense_array.py), same bed and command, 1-2 threads:
+
+    n across  d_p / h  particles  k [m^2]     k / k_FEM  wall
+    24         4.6       2,846     8.105e-12   4.20        19 s
+    32         6.2       7,081     5.628e-12   2.92        41 s
+    48         9.2      23,205     3.101e-12   1.61       153 s
+    64        12.3      55,847     2.401e-12   1.25       603 s
+
+Converging now (the differences shrink 2.5e-12 -> 0.70e-12 from 32 -> 48 -> 64), but
+still above the FEM at 64 across: the dense-array benchmark says d_p / h >~ 15 is where the
+drag is recovered, ~80 across here. The issue's target (one D/dp at the seed's Table 2
+resolution, ~10,000 particles, four velocities to steady state, under 30 minutes on 2
+cores): 7,081 particles in 41 s, 23,205 in 153 s.
 """
 
 import argparse

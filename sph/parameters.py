@@ -134,6 +134,11 @@ class SPHParameters:
         A h |v|max dt is ~4e-4 A h^2 per step in such a flow) nor a density-invariant PPE
         source held it (see the issue notes); Lind & Stansby (2016, J. Comput. Phys. 326)
         use fixed particles in the same way. Off by default (the seed's Lagrangian scheme).
+    dummy_velocity: what a dummy wall particle's velocity is the opposite of: 'nearest',
+        the fluid particle nearest its image through the surface (the seed's mirror rule),
+        or 'interpolated', the kernel (Shepard) interpolant of the fluid velocity at the
+        image point (``sph.walls.dummy_image_interpolation``), which puts the no-slip
+        surface where the geometry has it instead of up to L0 / 2 off.
     skin_over_h: Verlet-list skin in units of h.
     """
 
@@ -157,6 +162,7 @@ class SPHParameters:
     pressure_gauge: str = "zero_mean"
     pressure_gradient: str = "symmetric"
     fixed_particles: bool = False
+    dummy_velocity: str = "nearest"
     skin_over_h: float = 0.1
     extra: dict = field(default_factory=dict, compare=False, hash=False)
 
@@ -191,6 +197,8 @@ class SPHParameters:
                              f"{self.pressure_gradient!r}")
         if self.wall_model not in ("mirror", "dummy"):
             raise ValueError(f"wall_model must be 'mirror' or 'dummy', got {self.wall_model!r}")
+        if self.dummy_velocity not in ("nearest", "interpolated"):
+            raise ValueError(f"dummy_velocity must be 'nearest' or 'interpolated', got {self.dummy_velocity!r}")
         if not 0 <= self.wall_gap < 1:
             raise ValueError(f"wall_gap must lie in [0, 1) (units of L0), got {self.wall_gap}")
         if not 0 < self.repulsion_radius <= 1:

@@ -37,7 +37,7 @@ from .ppe import PressureSolveError, solve_pressure
 SKIN_STEPS = 4.0
 
 from .walls import mirror_pairs, mirror_stress, place_mirrors, surface_points
-from .walls import dummy_parents, dummy_wall_particles
+from .walls import dummy_image_interpolation, dummy_parents, dummy_wall_particles
 
 
 class SimulationDiverged(RuntimeError):
@@ -288,6 +288,11 @@ class Simulation:
             self._dummy_used = np.flatnonzero(parent >= 0)
             self.m_parent = parent[self._dummy_used]
             self.m_solid = self.dummy_solid[self._dummy_used]
+            self._dummy_velocity_map = None
+            if self.params.dummy_velocity == "interpolated":
+                self._dummy_velocity_map = dummy_image_interpolation(
+                    x, self.dummy_image[self._dummy_used], self.m_parent, self.lower, self.length,
+                    self.periodic, self.kernel, self.h, self.support)
         elif self.kind.size:
             self.m_parent, self.m_solid = mirror_pairs(x, self.kind, self.solid_params,
                                                        self.length, self.periodic, band)
@@ -327,6 +332,15 @@ class Simulation:
     def _extend(self, fluid_values, mirror_sign=1.0):
         return np.concatenate([fluid_values, mirror_sign * fluid_values[self.m_parent]])
 
+    def _extend_velocity(self, v):
+        """Fluid and wall-particle velocities: the opposite of the parent's (mirrors, and
+        dummies by default), or of the velocity interpolated at the dummy's image
+        (``SPHParameters.dummy_velocity``)."""
+        velocity_map = getattr(self, "_dummy_velocity_map", None) if self.dummy_walls else None
+        if velocity_map is None:
+            return self._extend(v, -1.0)
+        return np.concatenate([v, -(velocity_map @ v)])
+
     def _masses(self):
         return np.concatenate([np.full(self.n_fluid, self.mass), self.mass * self.r_mirror])
 
@@ -336,7 +350,7 @@ class Simulation:
                                      self.periodic, self.kernel, self.h)
 
     def _viscous_acceleration(self, x_all, v, rho, mass_all):
-        v_all = self._extend(v, -1.0)
+        v_all = self._extend_velocity(v)
         rho_all = self._extend(rho)
         mu = self.fluid.viscosity
         if self.params.viscous_model == "morris":
@@ -403,7 +417,7 @@ class Simulation:
             rho_star = self._density(xs_all, mass_all)
         rho_star_all = self._extend(rho_star)
         row_ptr, row_end, cols, vals, div = ops.poisson_system(
-            self.n_fluid, xs_all, self._extend(v_star, -1.0), mass_all, rho_star_all,
+            self.n_fluid, xs_all, self._extend_velocity(v_star), mass_all, rho_star_all,
             self.parent_of, self.indptr, self.indices, self.length, self.periodic, self.kernel,
             self.h, self.eta, buffers=getattr(self, "_ppe_buffers", None))
         self._ppe_buffers = (cols, vals)
@@ -480,7 +494,7 @@ class Simulation:
         mass_all = self._masses()
         vmax = float(np.sqrt(np.max(np.sum(v * v, axis=1))))
         diffusivity = self.params.shifting_coefficient * self.h * vmax * self.dt
-        x_new, v_new = shift_positions(self.n_fluid, x_all, self._extend(v, -1.0), mass_all,
+        x_new, v_new = shift_positions(self.n_fluid, x_all, self._extend_velocity(v), mass_all,
                                        self._extend(rho), *self.pairs, self.length,
                                        self.periodic, self.kernel, self.h, diffusivity,
                                        0.2 * self.h, self.params.shifting_anti_clumping,
@@ -552,7 +566,7 @@ class Simulation:
             x_all = self._all_positions(x)
             mass_all = self._masses()
             rho = self._density(x_all, mass_all)
-            x_new, _ = shift_positions(self.n_fluid, x_all, self._extend(rest, -1.0), mass_all,
+            x_new, _ = shift_positions(self.n_fluid, x_all, self._extend_velocity(rest), mass_all,
                                        self._extend(rho), *self.pairs, self.length,
                                        self.periodic, self.kernel, self.h,
                                        diffusion_number * self.h ** 2, 0.05 * self.h,
@@ -614,7 +628,7 @@ class Simulation:
         mass_all = self._masses()
         rho_all = self._extend(s.density)
         mu = self.fluid.viscosity
-        grad = ops.velocity_gradient(self.n_fluid, x_all, self._extend(s.velocities, -1.0),
+        grad = ops.velocity_gradient(self.n_fluid, x_all, self._extend_velocity(s.velocities),
                                      mass_all, rho_all, self.indptr, self.indices, self.length,
                                      self.periodic, self.kernel, self.h)
         mu_grad = mu * grad

@@ -34,6 +34,7 @@ import numpy as np
 from numba import njit
 
 from .geometry import BALL, PLANE, TUBE, mirror_volume_ratio, solid_distance
+from .kernels import kernel_w
 from .neighbours import minimum_image, neighbour_lists
 
 
@@ -294,5 +295,58 @@ def dummy_parents(x_fluid, dummies, images, box_lower, box_length, periodic, cut
     return parent
 
 
+@njit(cache=True)
+def _shepard_rows(queries, points, indptr, indices, box_length, periodic, kernel, h, weights):
+    """Kernel weights W(|q_i - x_j|, h) of each listed point, normalised per row to sum 1
+    (a row whose weights sum to zero is left at zero)."""
+    nq, dim = queries.shape
+    for i in range(nq):
+        total = 0.0
+        for p in range(indptr[i], indptr[i + 1]):
+            j = indices[p]
+            r2 = 0.0
+            for a in range(dim):
+                d = minimum_image(queries[i, a] - points[j, a], box_length[a], periodic[a])
+                r2 += d * d
+            w = kernel_w(kernel, math.sqrt(r2), h, dim)
+            weights[p] = w
+            total += w
+        if total > 0.0:
+            for p in range(indptr[i], indptr[i + 1]):
+                weights[p] /= total
+
+
+def dummy_image_interpolation(x_fluid, images, parent, box_lower, box_length, periodic, kernel, h, cutoff):
+    """Sparse map from the fluid velocities to the velocity field at the dummies' images.
+
+    Row d holds the Shepard weights W(x*_d - x_f) / sum_f W(x*_d - x_f) of the fluid
+    particles within ``cutoff`` (the kernel support) of the image point x*_d of dummy d,
+    so that ``map @ v`` is the kernel interpolant of v at x*_d; a dummy then carries
+    -(map @ v)_d, which vanishes on the surface halfway between the dummy and its image
+    to first order in the distance. Why not the nearest fluid particle's value (the
+    seed's mirror rule applied to a lattice that is not the fluid's reflection): that
+    particle lies up to ~L0 / 2 from the image, which moves the surface where the
+    velocity vanishes by as much, an O(L0) error of the no-slip position that decides
+    the drag where the pores are a few L0 wide (measured: benchmarks/sph_dense_array.py).
+    A row with no fluid in reach keeps its ``parent`` (weight 1; -1: an empty row).
+    Returns a ``scipy.sparse.csr_matrix`` of shape (len(images), len(x_fluid)).
+    """
+    import scipy.sparse
+
+    n_fluid = x_fluid.shape[0]
+    if images.shape[0] == 0 or n_fluid == 0:
+        return scipy.sparse.csr_matrix((images.shape[0], n_fluid))
+    ptr, idx = neighbour_lists(x_fluid, box_lower, box_length, periodic, cutoff, queries=images)
+    weights = np.zeros(idx.shape[0])
+    _shepard_rows(images, x_fluid, ptr, idx, box_length, periodic, kernel, h, weights)
+    empty = np.flatnonzero((np.diff(ptr) == 0) & (parent >= 0))
+    rows = np.repeat(np.arange(images.shape[0]), np.diff(ptr))
+    keep = weights > 0.0
+    rows = np.concatenate([rows[keep], empty])
+    cols = np.concatenate([idx[keep], parent[empty]])
+    vals = np.concatenate([weights[keep], np.ones(empty.size)])
+    return scipy.sparse.csr_matrix((vals, (rows, cols)), shape=(images.shape[0], n_fluid))
+
+
 __all__ = ["mirror_pairs", "place_mirrors", "mirror_stress", "surface_points", "TUBE",
-           "minimum_image", "dummy_wall_particles", "dummy_parents"]
+           "minimum_image", "dummy_wall_particles", "dummy_parents", "dummy_image_interpolation"]

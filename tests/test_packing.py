@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from scipy import integrate
 
@@ -25,9 +25,10 @@ def volume_inside_cylinder_by_chords(offset, radius, cylinder_radius):
         return 2.0 * rho * 2.0 * math.sqrt(max(0.0, radius**2 - d2))  # 2: theta < 0 half
 
     def silhouette(rho):
-        if rho == 0.0 or offset == 0.0:
+        denominator = 2.0 * rho * offset
+        if denominator == 0.0:  # centred sphere (or an offset so small the product underflows)
             return math.pi
-        return math.acos(min(1.0, max(-1.0, (rho**2 + offset**2 - radius**2) / (2.0 * rho * offset))))
+        return math.acos(min(1.0, max(-1.0, (rho**2 + offset**2 - radius**2) / denominator)))
 
     lo = max(0.0, offset - radius)
     hi = min(cylinder_radius, offset + radius)
@@ -82,6 +83,7 @@ def test_off_axis_sphere_volume_against_independent_quadrature(offset, cylinder_
     assert p.solid_volume_inside([cylinder_radius])[0] == pytest.approx(expected, rel=1e-10)
 
 
+@example(offset=5e-324, radius=1.0, cylinder_radius=1.0)  # found by hypothesis: a subnormal offset
 @settings(max_examples=25, deadline=None)
 @given(
     offset=st.floats(0.0, 2.0),

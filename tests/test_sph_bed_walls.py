@@ -62,9 +62,11 @@ def test_bed_at_24_across_runs_at_the_case_velocity(geometry):
     # the body force that gives U = 1e-3 m/s in this SPH bed: rho g = mu U / k with the
     # k of this bed measured with the fix (g = 1 m/s^2, 40 steps: k = 1.41e-11 m^2)
     g = CASE.viscosity * CASE.superficial_velocity / (1.41e-11 * CASE.density)
-    # moving particles (the seed's Lagrangian scheme), which the beds ran with until
-    # fixed_particles: stable at this velocity, though drifting
-    sim = bed(geometry, g, velocity_scale, **{**BED_SPH_PARAMETERS, "fixed_particles": False})
+    # moving particles (the seed's Lagrangian scheme) with h = 1.5 L0 and the nearest
+    # particle's velocity on the dummies: the beds' configuration until fixed_particles,
+    # stable at this velocity, though drifting
+    moving = {**BED_SPH_PARAMETERS, "fixed_particles": False, "h_over_spacing": 1.5, "dummy_velocity": "nearest"}
+    sim = bed(geometry, g, velocity_scale, **moving)
     steps = 40
     sim.run(max_steps=steps, progress=False)  # raises SimulationDiverged on failure
     assert sim.state.step == steps
@@ -99,25 +101,38 @@ def test_dummy_walls_are_the_mirrors_on_a_plane_wall_aligned_with_the_lattice():
 def test_fixed_particles_hold_the_bed_flow_that_moving_particles_lose(geometry):
     """SPHParameters.fixed_particles: the drift of the Lagrangian bed at 1e-3 m/s is gone.
 
-    Measured on this bed, 60 steps: moving particles U = 1.031e-3 -> 0.810e-3 m/s (steps
-    10 -> 60) with the summation density spreading to 0.94-1.06 rho0; fixed particles U =
-    1.0459e-3 m/s at steps 20 to 60 (to 5 digits), density 1000.077 kg/m^3 everywhere,
-    which is k = 1.475e-11 m^2, the value the moving bed gives at 1e-4 m/s before it
-    drifts (1.4748e-11; benchmarks/sph_bed.py). Bounds: U constant to 1e-4 from step 20
-    to 40 (a steady Stokes flow; the moving run changes by 13 % there), the positions
+    Measured on this bed, 60 steps, h = 1.5 L0: moving particles U = 1.031e-3 -> 0.810e-3
+    m/s (steps 10 -> 60) with the summation density spreading to 0.94-1.06 rho0; fixed
+    particles U constant to 5 digits from step 20 on. With the beds' parameters now (h =
+    L0, interpolated dummy velocities; dt = 8.7e-6 s): U = 1.0000e-3 m/s at the force of
+    k = 8.0764e-12 m^2, constant to 8 digits from step 45 to 120 (1e-3 from step 15).
+    Bounds: U constant to 1e-5 from step 45 to 75 (a steady Stokes flow), the positions
     untouched after the initial relaxation, the density within 1e-3 of rho0 as at the start."""
     porosity = geometry.packing.porosity()
     velocity_scale = 3.0 * CASE.superficial_velocity / porosity
-    g = CASE.viscosity * CASE.superficial_velocity / (1.41e-11 * CASE.density)
+    g = CASE.viscosity * CASE.superficial_velocity / (8.0764e-12 * CASE.density)
     assert BED_SPH_PARAMETERS["fixed_particles"]  # the beds' configuration
     sim = bed(geometry, g, velocity_scale, **BED_SPH_PARAMETERS)
-    sim.run(max_steps=20, progress=False)  # relax_particles first, then fixed
+    sim.run(max_steps=45, progress=False)  # relax_particles first, then fixed
     start = sim.state.positions.copy()
-    u20 = sim.superficial_velocity()[2] * 4 / math.pi
-    sim.run(max_steps=20, progress=False)
-    u40 = sim.superficial_velocity()[2] * 4 / math.pi
+    u45 = sim.superficial_velocity()[2] * 4 / math.pi
+    sim.run(max_steps=30, progress=False)
+    u75 = sim.superficial_velocity()[2] * 4 / math.pi
     assert np.array_equal(sim.state.positions, start)
-    assert abs(u40 / u20 - 1) < 1e-4, (u20, u40)
-    assert 0.9 * CASE.superficial_velocity < u40 < 1.2 * CASE.superficial_velocity, u40
+    assert abs(u75 / u45 - 1) < 1e-5, (u45, u75)
+    assert 0.99 * CASE.superficial_velocity < u75 < 1.01 * CASE.superficial_velocity, u75
     rho = summation_density(sim)
     assert np.all(np.abs(rho / CASE.density - 1) < 1e-3), (rho.min(), rho.max())
+
+
+def test_dummy_velocities_interpolated_at_the_images_reverse_a_uniform_flow(geometry):
+    # Shepard weights sum to one, so a uniform flow is reversed exactly on every dummy
+    # that has fluid within reach of its image (sph.walls.dummy_image_interpolation)
+    sim = bed(geometry, 0.0, 0.0, **BED_SPH_PARAMETERS)
+    sim._rebuild(sim.state.positions)
+    velocity_map = sim._dummy_velocity_map
+    assert velocity_map.shape == (sim.m_parent.size, sim.n_fluid)
+    np.testing.assert_allclose(np.asarray(velocity_map.sum(axis=1)).ravel(), 1.0, rtol=1e-12)
+    uniform = np.tile([1e-4, -2e-4, 3e-4], (sim.n_fluid, 1))
+    wall = sim._extend_velocity(uniform)[sim.n_fluid:]
+    np.testing.assert_allclose(wall, np.broadcast_to(-uniform[0], wall.shape), rtol=1e-12)

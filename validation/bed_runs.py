@@ -124,6 +124,33 @@ m/s; four steady runs each, 1 thread): k = 1.5003e-11 / 1.0014e-11 / 6.933e-12 m
 across: R^2 = 0.99999999999 and k = 6.771e-12 m^2 (426 s against 955 s moving); at the
 case velocity 1e-3 m/s, n = 24, U is constant to 5 digits from step 20 on
 (tests/test_sph_bed_walls.py).
+
+Resolution (2026-12-14). With h = 1.5 L0 and the dummies carrying their nearest fluid
+particle's velocity, the study bed's k was 7.8 / 5.2 / 3.6 / 2.6 x the FEM's (1.928e-12
+m^2) at 24 / 32 / 40 / 48 across, not yet in the asymptotic range. The same scheme in
+a simple cubic array at c = 0.45, whose drag is known (benchmarks/sph_dense_array.py),
+lost the same share of its drag at the same sphere sizes in L0 and showed what sets it:
+K / K_ZH at 8 and 16 particles per cell is 0.389 / 0.894 with h = 1.5 L0, 0.501 / 0.969
+with 1.2 L0 and 0.589 / 1.009 with 1.0 L0 (dummy velocities interpolated), and 1.5 L0 at
+12 per cell gives 0.597, i.e. the drag follows the pore size over h, not over L0: a
+smaller h at the same L0 resolves the pores as well as a finer lattice, at a third of
+the neighbours per particle instead of 3.4 times the particles. And a dummy that takes
+the velocity of the fluid particle nearest its image puts the no-slip surface up to
+L0 / 2 off the geometric one; interpolating the velocity at the image
+(``dummy_velocity = "interpolated"``) raised K / K_ZH at 16 / 24 per cell from 0.854 /
+0.935 to 0.894 / 0.984 (h = 1.5 L0). The quintic kernel is stable down to h = L0
+(sph.parameters.STABLE_H_OVER_SPACING; PySPH's default for it). With both, the study
+bed (1 or 2 threads, four steady velocities each, R^2 > 0.9999999): k = 8.105e-12 /
+5.628e-12 / 3.101e-12 / 2.401e-12 m^2 at 24 / 32 / 48 / 64 across, 4.20 / 2.92 / 1.61 /
+1.25 x the FEM, in 19 / 41 / 153 / 603 s (n = 64: 55,847 particles). Of the two changes
+h is the one that counts in the bed: at 32 across k = 5.597e-12 (h = L0, nearest),
+5.628e-12 (h = L0, interpolated), 1.0014e-11 (1.5 L0, nearest), 9.987e-12 (1.5 L0,
+interpolated). In the array the drag below d / h ~ 13 also depends on where the lattice
+sits on the spheres (0.59-0.99 of K_ZH at 8-13 per cell, odd and even counts apart), and
+from there on it lies within 0.94-1.03; a random bed averages over those placements, so
+it needs d_p / h >~ 15 (~80 across at D/dp = 5.2) for an error of a few per cent. At
+D/dp = 15.1, 32 across (d_p = 2.1 h; 1,305 spheres, 4,033 particles): stable, R^2 =
+0.99999999999, k = 3.317e-12 m^2, 424 s; far from resolved.
 """
 
 from __future__ import annotations
@@ -194,8 +221,10 @@ def step_caps(n_across: int) -> tuple[int | None, int | None]:
 #: starts with the summation density rho0 (measured: 1000.1 kg/m^3 for all particles at
 #: D/dp = 5.2, n = 24) and no particle closer than L0 to a dummy, where eq 30 (cut-off
 #: L0) starts to act. ``fixed_particles``: Eulerian steps (the bed flows are creeping,
-#: Re_p ~ 4e-3): see "Fixed particles" above.
-BED_SPH_PARAMETERS = {"wall_model": "dummy", "wall_gap": 0.0, "fixed_particles": True}
+#: Re_p ~ 4e-3): see "Fixed particles" above. ``h_over_spacing`` 1.0 and
+#: ``dummy_velocity`` "interpolated": see "Resolution" above.
+BED_SPH_PARAMETERS = {"wall_model": "dummy", "wall_gap": 0.0, "fixed_particles": True,
+                      "h_over_spacing": 1.0, "dummy_velocity": "interpolated"}
 
 
 def tube_superficial_velocity(box_superficial_velocity, tube_diameter: float):

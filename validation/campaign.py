@@ -418,9 +418,9 @@ def quick_tier() -> list[TierEntry]:
         TierEntry((PlanePoiseuille(),), ("fem",), (8.0,)),
         TierEntry((PlanePoiseuille(),), ("sph",), (8.0, 16.0, 32.0)),
         TierEntry((RectangularDuct(), Pipe()), ("fem",), (2.0, 3.0, 4.0)),
-        # One coarse bed (D/dp = 5.2, 24 SPH particles across D, dummy walls): the bed
-        # pipeline end to end in about 80 s here (validation.bed_runs; k is still ~6.6 x
-        # Ergun at this resolution, 3.9 x at 32 across: the pores are not resolved).
+        # One coarse bed (D/dp = 5.2, 24 SPH particles across D, the beds' parameters): the
+        # bed pipeline end to end in about 20 s here (validation.bed_runs; k is still ~4 x
+        # the FEM's at this resolution, 1.25 x at 64 across: the pores are not resolved).
         TierEntry((QUICK_BED,), ("sph",), (QUICK_BED_RESOLUTION,)),
     ]
 
@@ -440,15 +440,16 @@ BED_SUPERFICIAL_VELOCITY = 1e-4
 QUICK_BED = PackedBed(diameter_ratio=5.2, superficial_velocity=BED_SUPERFICIAL_VELOCITY)
 QUICK_BED_RESOLUTION = 24.0
 # The SPH resolution study of one bed (the issue's "uncertainty from a resolution study at
-# one ratio at least"): D/dp = 5.2 at 24, 32, 40 and 48 particles across D. The periodic
+# one ratio at least"): D/dp = 5.2 at 24 to 80 particles across D (64: 55,847 particles,
+# ~10 minutes here, 80: ~109,000; validation.bed_runs, "Resolution"). The periodic
 # length is rounded to the particle spacing (validation.bed_runs.bed_packing), and a packing
 # is generated for that length, so the case's 2.2 dp would give a different packing at each
 # resolution (measured: porosity 0.422 / 0.436 / 0.431 at 24 / 32 / 40). 3.25 dp = 125 um
-# is a multiple of the spacing D / n at all four and at least the 13 spacings the neighbour
+# is a multiple of the spacing D / n at all six and at least the 13 spacings the neighbour
 # search needs at 24: one packing (75 spheres) for the whole study, and for the FEM beside it.
 BED_STUDY = PackedBed(diameter_ratio=5.2, superficial_velocity=BED_SUPERFICIAL_VELOCITY,
                       length_in_particle_diameters=3.25)
-BED_STUDY_RESOLUTIONS = (24.0, 32.0, 40.0, 48.0)
+BED_STUDY_RESOLUTIONS = (24.0, 32.0, 40.0, 48.0, 64.0, 80.0)
 
 
 def paper_beds() -> tuple[PackedBed, ...]:

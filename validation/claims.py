@@ -470,7 +470,7 @@ def claim_bed_sph_vs_fem(table: pd.DataFrame) -> Claim:
 
     name = "sph-bed-k-vs-fem"
     statement = ("SPH permeability of the D/dp = 5.2 study bed at the finest resolution of its study "
-                 "(up to 48 particles across D) lies within 18 % of the FEM permeability of the same packing")
+                 "(up to 80 particles across D) lies within 18 % of the FEM permeability of the same packing")
     tolerance = 0.18
     source = ("5 %: the seed's SPH accuracy on its sphere benchmark (Fig. 3); 13 %: the FEM bed's estimated "
               "error (reference.bed: >= 2 % from the mesh, +11 % from the 1 % sphere shrink)")
