@@ -104,6 +104,22 @@ GCI_LEGEND = (
 )
 
 
+def _gci_row(study) -> pd.DataFrame:
+    comparison = study.comparison
+    return pd.DataFrame([{
+        "convergence": study.convergence_type,
+        "order": study.observed_order,
+        "finest": study.finest_value,
+        "extrapolated": study.extrapolated,
+        "GCI fine": study.gci_fine,
+        "asymptotic": study.asymptotic_ratio,
+        "reference": study.reference,
+        "rel. err. finest": comparison["finest_relative_error"],
+        "rel. err. extrap.": comparison["extrapolated_relative_error"],
+        "ref. within GCI": comparison["within_uncertainty"],
+    }])
+
+
 def _gci_tables(table: pd.DataFrame) -> tuple[list[tuple[str, pd.DataFrame]], list[str]]:
     """Grid-convergence tables (Celik et al. 2008 / Roache GCI) of every series with >= 3 resolutions."""
     try:
@@ -120,19 +136,15 @@ def _gci_tables(table: pd.DataFrame) -> tuple[list[tuple[str, pd.DataFrame]], li
         except Exception as error:  # one study failing is reported, the others are kept
             notes.append(f"GCI {title}: {type(error).__name__}: {error}")
             continue
-        comparison = study.comparison
-        tables.append((title, pd.DataFrame([{
-            "convergence": study.convergence_type,
-            "order": study.observed_order,
-            "finest": study.finest_value,
-            "extrapolated": study.extrapolated,
-            "GCI fine": study.gci_fine,
-            "asymptotic": study.asymptotic_ratio,
-            "reference": study.reference,
-            "rel. err. finest": comparison["finest_relative_error"],
-            "rel. err. extrap.": comparison["extrapolated_relative_error"],
-            "ref. within GCI": comparison["within_uncertainty"],
-        }])))
+        tables.append((title, _gci_row(study)))
+    try:  # the bed study has no analytic reference: the FEM on the same packing is its reference
+        study = figures.bed_study_convergence(table)
+    except Exception as error:
+        notes.append(f"GCI bed resolution study: {type(error).__name__}: {error}")
+    else:
+        if study is not None:
+            tables.append(("packed bed D/dp = 5.2 study, sph: permeability (reference: finest FEM, same packing)",
+                           _gci_row(study)))
     return tables, notes
 
 
@@ -159,6 +171,7 @@ BED_PERMEABILITY_TITLE = "Packed-bed permeability against D/dp (seed Figs 6-7 re
 BED_DARCY_TITLE = "Packed-bed pressure gradient against superficial velocity (seed Fig. 5 redone)"
 BED_PROFILE_TITLE = "Packed-bed porosity and axial velocity against wall distance (seed Fig. 8 redone)"
 BED_TABLE_TITLE = "Packed beds: relative difference of each correlation from the SPH permeability"
+BED_STUDY_TITLE = "Packed-bed resolution study: SPH against FEM on one packing"
 CAPTIONS.update({
     BED_PERMEABILITY_TITLE: (
         "SPH permeability k = mu U / (dP/L) from the Darcy fit (validation.bed_runs), finest run per D/dp, "
@@ -173,6 +186,11 @@ CAPTIONS.update({
         "Bed with the largest D/dp in this campaign. Porosity of coaxial annuli from the exact sphere volumes "
         "(bins of dp/10), fluid fraction of the SPH particles and the local superficial axial velocity "
         "sum (m/rho) u_z / V_annulus over U (bins of one particle spacing), at the fastest run."),
+    BED_STUDY_TITLE: (
+        "D/dp = 5.2, 3.25 d_p long (validation.campaign.BED_STUDY): the same 75 spheres at every SPH "
+        "resolution and in the FEM mesh (spheres shrunk by 1 %). The Richardson value and its GCI are from "
+        "the three finest SPH runs (Celik et al. 2008); the dense-array benchmark "
+        "(benchmarks/sph_dense_array.py) says the SPH drag is recovered once d_p spans ~15 smoothing lengths."),
 })
 
 
@@ -193,6 +211,7 @@ def collect_report(table: pd.DataFrame, tier: str) -> Report:
         (BED_PERMEABILITY_TITLE, lambda: figures.bed_permeability_figure(table)),
         (BED_DARCY_TITLE, lambda: figures.bed_darcy_figure(table)),
         (BED_PROFILE_TITLE, lambda: figures.bed_profile_figure(table)),
+        (BED_STUDY_TITLE, lambda: figures.bed_resolution_figure(table)),
     ]
     tables: list[tuple[str, pd.DataFrame]] = []
     try:

@@ -34,6 +34,9 @@ __all__ = [
     "bed_darcy_figure",
     "bed_permeability_figure",
     "bed_profile_figure",
+    "bed_resolution_figure",
+    "bed_study_convergence",
+    "bed_study_runs",
 ]
 
 # Quantity of interest -> key of its reference in validation.references.reference_values.
@@ -413,3 +416,73 @@ def bed_correlation_table(table: pd.DataFrame) -> pd.DataFrame | None:
                         "median difference [%]": float(np.median(diff)) if diff.size else float("nan"),
                         "seed average [%]": seed_avg, "seed median [%]": seed_median})
     return pd.DataFrame(records)
+
+
+def bed_study_runs(table: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """(SPH, FEM) successful runs of the bed resolution study (validation.campaign.BED_STUDY),
+    sorted by resolution; empty frames where there are none."""
+    from validation.campaign import BED_STUDY
+    from validation.claims import select_runs
+
+    runs = []
+    for backend in ("sph", "fem"):
+        rows = select_runs(table, BED_STUDY, backend)
+        if not rows.empty:
+            rows = rows[(rows["status"] == "ok") & rows["permeability"].notna()] if "permeability" in rows \
+                else rows.iloc[0:0]
+        runs.append(rows)
+    return runs[0], runs[1]
+
+
+def bed_study_convergence(table: pd.DataFrame):
+    """Celik et al.'s study (validation.convergence.convergence_study) of the SPH permeability of
+    the bed resolution study, against the FEM's finest value on the same packing; None with
+    fewer than three SPH resolutions or no FEM run."""
+    from validation.convergence import convergence_study, spacing_from_counts
+
+    sph, fem = bed_study_runs(table)
+    if len(sph) < 3 or fem.empty:
+        return None
+    return convergence_study(spacing_from_counts(sph["resolution"].to_numpy(float), 1),
+                             sph["permeability"].to_numpy(float), float(fem["permeability"].iloc[-1]))
+
+
+def bed_resolution_figure(table: pd.DataFrame) -> Figure | None:
+    """The SPH bed permeability against resolution beside the FEM on the same packing.
+
+    Left: k against particles across D (SPH) with the FEM values (3-5 elements per d_p) as
+    lines and, where the SPH study is monotonic, its Richardson value with the fine-grid
+    GCI band. Right: |k_SPH / k_FEM - 1| against particles across D, log-log. None without
+    SPH runs of the study.
+    """
+    sph, fem = bed_study_runs(table)
+    if sph.empty:
+        return None
+    n = sph["resolution"].to_numpy(float)
+    k = sph["permeability"].to_numpy(float)
+    fig = Figure(figsize=(10.0, 4.2), layout="constrained")
+    ax, ax_err = fig.subplots(1, 2)
+    ax.plot(n, k * 1e12, "o-", mfc="none", ms=7, label="SPH")
+    for number, (_, row) in enumerate(fem.iterrows()):
+        ax.axhline(row["permeability"] * 1e12, color="C1", lw=0.8 + 0.5 * number, ls="--",
+                   label=f"FEM, {row['resolution']:g} elements per d_p")
+    study = bed_study_convergence(table)
+    if study is not None and np.isfinite(study.extrapolated):
+        band = study.extrapolated * study.gci_fine if np.isfinite(study.gci_fine) else 0.0
+        ax.errorbar([n.max() * 1.15], [study.extrapolated * 1e12], yerr=[[band * 1e12], [band * 1e12]], fmt="D",
+                    color="C2", capsize=4, label=f"SPH Richardson (order {study.observed_order:.2f}) +- GCI")
+    ax.set_xlabel("SPH particles across the tube")
+    ax.set_ylabel("permeability k [1e-12 m^2]")
+    ax.set_title("Bed resolution study, D/dp = 5.2, one packing", fontsize=10)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
+    if not fem.empty:
+        error = np.abs(k / float(fem["permeability"].iloc[-1]) - 1.0)
+        ax_err.loglog(n, error, "o-", mfc="none", label="SPH against the finest FEM")
+        ax_err.set_xlabel("SPH particles across the tube")
+        ax_err.set_ylabel("|k_SPH / k_FEM - 1|")
+        ax_err.grid(True, which="both", alpha=0.3)
+        ax_err.legend(fontsize=7)
+    else:
+        ax_err.set_axis_off()
+    return fig

@@ -157,3 +157,25 @@ def test_permeability_figure_keeps_a_bed_of_another_length_apart():
     fig = figures.bed_permeability_figure(table)
     labels = [text.get_text() for text in fig.axes[0].get_legend().get_texts()]
     assert "sph, beds 2.2 d_p long" in labels and "sph, beds 3.25 d_p long" in labels
+
+
+def test_bed_resolution_study_is_drawn_and_tabulated_against_the_fem_on_its_packing():
+    from validation.campaign import BED_STUDY, QUICK_BED
+
+    k_fem = 2.0e-12
+    rows = [_row(BED_STUDY, "sph", n, permeability=k_fem * (1 + 40.0 / n**2)) for n in (24, 32, 48, 64)]
+    rows += [_row(BED_STUDY, "fem", 3, permeability=1.9e-12), _row(BED_STUDY, "fem", 5, permeability=k_fem),
+             _row(QUICK_BED, "sph", 24, permeability=9e-12)]  # another packing: not part of the study
+    table = pd.DataFrame(rows)
+    study = figures.bed_study_convergence(table)
+    # the three finest SPH runs of an exact second-order sequence, against the finest FEM
+    assert study.observed_order == pytest.approx(2.0, rel=1e-9)
+    assert study.extrapolated == pytest.approx(k_fem, rel=1e-9)
+    assert study.reference == pytest.approx(k_fem)
+    report = build.collect_report(table, "quick")
+    assert build.BED_STUDY_TITLE in [title for title, _ in report.figures]
+    gci_titles = [title for title, _ in report.gci]
+    assert any(title.startswith("packed bed D/dp = 5.2 study") for title in gci_titles), gci_titles
+    # two SPH runs are no study, and without SPH runs there is nothing to draw
+    assert figures.bed_study_convergence(table.iloc[[2, 3, 4, 5]]) is None
+    assert figures.bed_resolution_figure(table[table["backend"] == "fem"]) is None
