@@ -468,7 +468,7 @@ def bed_resolution_figure(table: pd.DataFrame) -> Figure | None:
                    label=f"FEM, {row['resolution']:g} elements per d_p")
     study = bed_study_convergence(table)
     if study is not None and np.isfinite(study.extrapolated):
-        band = study.extrapolated * study.gci_fine if np.isfinite(study.gci_fine) else 0.0
+        band = study.uncertainty if np.isfinite(study.uncertainty) else 0.0  # absolute, >= 0
         ax.errorbar([n.max() * 1.15], [study.extrapolated * 1e12], yerr=[[band * 1e12], [band * 1e12]], fmt="D",
                     color="C2", capsize=4, label=f"SPH Richardson (order {study.observed_order:.2f}) +- GCI")
     ax.set_xlabel("SPH particles across the tube")
