@@ -55,19 +55,26 @@ error is a factor of 5, not a few per cent. The paper tier runs this study
 
 The beds' parameters since 2026-12-14 (validation.bed_runs.BED_SPH_PARAMETERS: fixed
 particles, h = L0 instead of 1.5 L0, dummy velocities interpolated at their images; why:
-benchmarks/sph_dense_array.py), same bed and command, 1-2 threads:
+benchmarks/sph_dense_array.py), same bed and command, through the paper tier's campaign
+entries, 2 threads, quiet but for n = 24 / 32:
 
-    n across  d_p / h  particles  k [m^2]     k / k_FEM  wall
-    24         4.6       2,846     8.105e-12   4.20        19 s
-    32         6.2       7,081     5.628e-12   2.92        41 s
-    48         9.2      23,205     3.101e-12   1.61       153 s
-    64        12.3      55,847     2.401e-12   1.25       603 s
+    n across  d_p / h  particles  k [m^2]     k / k_FEM  steps  wall
+    24         4.6       2,846     8.105e-12   4.20        270    20 s
+    32         6.2       7,081     5.628e-12   2.92        275    51 s
+    40         7.7      13,749     4.060e-12   2.11        305   109 s
+    48         9.2      23,205     3.101e-12   1.61        295   158 s
+    64        12.3      55,847     2.401e-12   1.25        320   339 s
+    80        15.4     108,142     2.031e-12   1.053       375   858 s
 
-Converging now (the differences shrink 2.5e-12 -> 0.70e-12 from 32 -> 48 -> 64), but
-still above the FEM at 64 across: the dense-array benchmark says d_p / h >~ 15 is where the
-drag is recovered, ~80 across here. The issue's target (one D/dp at the seed's Table 2
-resolution, ~10,000 particles, four velocities to steady state, under 30 minutes on 2
-cores): 7,081 particles in 41 s, 23,205 in 153 s.
+(every velocity steady, R^2 >= 0.9999999999). At 80 across the SPH k is 5.3 % above the
+FEM's 1.928e-12 (5 elements per d_p, itself still rising ~0.8 % per refinement), where the
+dense-array benchmark puts the recovery of the drag (d / h >~ 13-15). The study is
+monotonic but not yet asymptotic: the orders of successive triplets are 0.79 / 1.42 /
+3.38 / 1.49 (the lattice placement on the spheres, see the dense array), so Richardson
+from the finest three (48 / 64 / 80) gives 1.09e-12 with a fine-grid GCI of 58 %, which
+holds the FEM value; from 40 / 48 / 64 it gave 1.97e-12. The issue's target (one D/dp at
+the seed's Table 2 resolution, ~10,000 particles, four velocities to steady state, under
+30 minutes on 2 cores): 13,749 particles in 109 s.
 """
 
 import argparse
