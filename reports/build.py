@@ -178,7 +178,11 @@ CAPTIONS.update({
         "against Ergun (seed eq 2) and the wall-corrected correlations, all at the porosity of each generated "
         "packing (Lubachevsky-Stillinger, validation.packing; the seed used tomography beds). Right: mean "
         "porosity of the packings and of the SPH particles (sum m/rho over the tube volume; the lattice "
-        "does not fill the pores exactly) against Foumeny's correlation (seed eq 7)."),
+        "does not fill the pores exactly) against Foumeny's correlation (seed eq 7). Read the SPH points "
+        "with the bed resolution study below: on its packing (D/dp = 5.2) the SPH k is 2.9 x the FEM's at "
+        "d_p = 6.2 h (32 across) and within 5 % of it only from d_p ~ 15 h (80 across); at a fixed number of "
+        "particles across D, d_p spans fewer smoothing lengths the larger D/dp, so those SPH values are "
+        "under-resolved upper values, not predictions."),
     BED_DARCY_TITLE: (
         "dP/L = rho g against the tube superficial velocity of each steady SPH run (4 velocities per bed), "
         "with the least-squares line through the origin and its R^2 (centred)."),
