@@ -30,6 +30,8 @@ def test_fluid_properties_name_the_bad_parameter(kwargs, name):
     ({"particle_spacing": 0.1, "preconditioner": "amg"}, "preconditioner"),
     ({"particle_spacing": 0.1, "pressure_gradient": "weak"}, "pressure_gradient"),
     ({"particle_spacing": 0.1, "shifting_anti_clumping": -0.2}, "shifting_anti_clumping"),
+    ({"particle_spacing": 0.1, "wall_model": "ghost"}, "wall_model"),
+    ({"particle_spacing": 0.1, "dummy_velocity": "extrapolated"}, "dummy_velocity must be 'nearest' or 'interpolated'"),
 ])
 def test_parameters_name_the_bad_parameter(kwargs, name):
     with pytest.raises(ValueError, match=name):
