@@ -7,8 +7,9 @@
 Why: the SPH bed permeability at D/dp = 5.2 is 7.8 / 5.2 / 3.6 / 2.6 times the FEM's on
 the same packing at 24 / 32 / 40 / 48 particles across the tube with h = 1.5 L0
 (benchmarks/sph_bed.py), while the SPH sphere cell of the seed's Table 1 (c = 0.065) is
-within 2 % at 32 across. Is the bed's deficit of drag a defect of the bed runs (the tube, the packing, the contacts)
-or what the scheme gives for spheres resolved by so few particles in so dense an array?
+within 2 % at 32 across. Is the bed's deficit of drag a defect of the bed runs (the tube,
+the packing, the contacts) or what the scheme gives for spheres resolved by so few
+particles in so dense an array?
 This runs the same scheme (the beds' parameters, validation.bed_runs.BED_SPH_PARAMETERS:
 dummy walls, wall gap 0, fixed particles, h = L0) on a problem whose answer is known, the simple
 cubic array at a solid fraction near the bed's (Zick & Homsy 1982 tabulate c = 0.45; the
@@ -64,10 +65,12 @@ import time
 
 from reference.analytic import sphere_array_drag_zick_homsy
 from sph.setups import sphere_in_periodic_cell
-from validation.bed_runs import BED_SPH_PARAMETERS
+from validation.bed_runs import BED_SPH_PARAMETERS, minimum_periodic_cells
 
 CELL_LENGTH = 40e-6  # [m]; K is scale-free in Stokes flow, this only sets the units
-MINIMUM_BOX = 13  # particles along the periodic box, as validation.bed_runs.minimum_periodic_cells
+# particles along the periodic box: the beds' minimum (13, for h up to 1.5 L0), so that
+# the measured table's boxes are the ones rerun whatever --h-over-spacing says
+MINIMUM_BOX = minimum_periodic_cells()
 
 
 def dense_array_drag(n_per_cell: int, solid_fraction: float, **overrides):
