@@ -170,19 +170,21 @@ CAPTIONS = {
 BED_PERMEABILITY_TITLE = "Packed-bed permeability against D/dp (seed Figs 6-7 redone)"
 BED_DARCY_TITLE = "Packed-bed pressure gradient against superficial velocity (seed Fig. 5 redone)"
 BED_PROFILE_TITLE = "Packed-bed porosity and axial velocity against wall distance (seed Fig. 8 redone)"
-BED_TABLE_TITLE = "Packed beds: relative difference of each correlation from the SPH permeability"
+BED_TABLE_TITLE = "Packed beds: relative difference of each correlation from the SPH and the FEM permeability"
 BED_STUDY_TITLE = "Packed-bed resolution study: SPH against FEM on one packing"
 CAPTIONS.update({
     BED_PERMEABILITY_TITLE: (
-        "SPH permeability k = mu U / (dP/L) from the Darcy fit (validation.bed_runs), finest run per D/dp, "
-        "against Ergun (seed eq 2) and the wall-corrected correlations, all at the porosity of each generated "
-        "packing (Lubachevsky-Stillinger, validation.packing; the seed used tomography beds). Right: mean "
-        "porosity of the packings and of the SPH particles (sum m/rho over the tube volume; the lattice "
-        "does not fill the pores exactly) against Foumeny's correlation (seed eq 7). Read the SPH points "
-        "with the bed resolution study below: on its packing (D/dp = 5.2) the SPH k is 2.9 x the FEM's at "
-        "d_p = 6.2 h (32 across) and within 5 % of it only from d_p ~ 15 h (80 across); at a fixed number of "
-        "particles across D, d_p spans fewer smoothing lengths the larger D/dp, so those SPH values are "
-        "under-resolved upper values, not predictions."),
+        "SPH permeability k = mu U / (dP/L) from the Darcy fit (validation.bed_runs), finest run per D/dp, and "
+        "the FEM's on the same packings where the campaign has it (squares; the paper tier meshes D/dp = 5.2 "
+        "and 6.6, spheres shrunk by 1 %), against Ergun (seed eq 2) and the wall-corrected correlations, all "
+        "at the porosity of each generated packing (Lubachevsky-Stillinger, validation.packing; the seed used "
+        "tomography beds). Right: mean porosity of the packings and of the SPH particles (sum m/rho over the "
+        "tube volume; the lattice does not fill the pores exactly) against Foumeny's correlation (seed eq 7). "
+        "Read the SPH points with the bed resolution study below: on its packing (D/dp = 5.2) the SPH k is "
+        "2.9 x the FEM's at d_p = 6.2 h (32 across) and within 5 % of it only from d_p ~ 15 h (80 across); at "
+        "a fixed number of particles across D, d_p spans fewer smoothing lengths the larger D/dp (4.8 h at "
+        "D/dp = 6.6, where the SPH k is 4.6 x the FEM's), so those SPH values are under-resolved upper "
+        "values, not predictions."),
     BED_DARCY_TITLE: (
         "dP/L = rho g against the tube superficial velocity of each steady SPH run (4 velocities per bed), "
         "with the least-squares line through the origin and its R^2 (centred)."),
@@ -190,6 +192,13 @@ CAPTIONS.update({
         "Bed with the largest D/dp in this campaign. Porosity of coaxial annuli from the exact sphere volumes "
         "(bins of dp/10), fluid fraction of the SPH particles and the local superficial axial velocity "
         "sum (m/rho) u_z / V_annulus over U (bins of one particle spacing), at the fastest run."),
+    BED_TABLE_TITLE: (
+        "|k_correlation - k| / k over the beds of the sweep, k from SPH (finest run per bed) and, in its own "
+        "rows, from the FEM on the same packings (validation.backends.fem_packed_bed: spheres shrunk by 1 %, "
+        "which reference.bed measures to raise k by ~11 %, and a mesh error of a few %). The seed's columns are "
+        "its SPH against its tomography beds. Where the SPH is under-resolved (see the resolution study) its "
+        "rows measure the SPH error as much as the correlations'; the FEM rows are the better-resolved "
+        "comparison, over the D/dp they cover."),
     BED_STUDY_TITLE: (
         "D/dp = 5.2, 3.25 d_p long (validation.campaign.BED_STUDY): the same 75 spheres at every SPH "
         "resolution and in the FEM mesh (spheres shrunk by 1 %). The Richardson value and its GCI are from "
@@ -337,6 +346,8 @@ def render_html(report: Report) -> str:
         parts.append("<h2>Tables</h2>")
         for title, frame in report.tables:
             parts.append(f"<h3>{html.escape(title)}</h3>")
+            if _caption(title):
+                parts.append(f"<p>{html.escape(_caption(title))}</p>")
             parts.append(_html_table(list(frame.columns), frame.itertuples(index=False)))
     parts.append("<h2>Figures</h2>")
     for title, fig in report.figures:
@@ -399,7 +410,8 @@ def render_pdf(report: Report, path: Path) -> None:
     if not report.gci:
         lines.append("  no grid-convergence study in this campaign (see notes)")
     for title, frame in report.tables:
-        lines += ["", title.upper(), ""] + _text_table(list(frame.columns), list(frame.itertuples(index=False)), 30)
+        lines += ["", title.upper(), ""] + textwrap.wrap(_caption(title), 120)
+        lines += _text_table(list(frame.columns), list(frame.itertuples(index=False)), 30)
     runs = _run_summary(report.table)
     brief = runs.drop(columns=[c for c in ("error", "cached") if c in runs])  # errors listed below, wrapped
     lines += ["", "RUNS", ""] + _text_table(list(brief.columns), list(brief.itertuples(index=False)), 30)

@@ -285,7 +285,7 @@ def _correlation_columns(rows: pd.DataFrame) -> dict[str, str]:
 def bed_permeability_figure(table: pd.DataFrame) -> Figure | None:
     """The seed's Figures 6 and 7 redone: permeability against D/dp.
 
-    SPH (finest run per D/dp), Ergun at each packing's porosity (seed eq 2) and every wall
+    SPH and FEM (finest run per D/dp and backend), Ergun at each packing's porosity (seed eq 2) and every wall
     correlation of ``validation.correlations.WALL_CORRELATIONS`` at the same porosity;
     right panel: porosity of the packings against D/dp (the inset of Fig. 6). None
     without bed runs.
@@ -393,28 +393,43 @@ def bed_profile_figure(table: pd.DataFrame) -> Figure | None:
 
 
 def bed_correlation_table(table: pd.DataFrame) -> pd.DataFrame | None:
-    """Average and median |k_corr - k_SPH| / k_SPH [%] per correlation over the beds, beside the seed's.
+    """Average and median |k_corr - k| / k [%] per correlation over the beds, beside the seed's.
 
-    Ergun (at each packing's porosity) is included as a row. None without bed runs.
+    One block of rows per backend (``against``: the permeability the correlations are
+    compared with, SPH first), the finest run per bed; Ergun (at each packing's porosity)
+    is a row of each. The resolution-study bed (validation.campaign.BED_STUDY) is left
+    out: it is another packing at the sweep's smallest D/dp, drawn in its own figure, and
+    would count D/dp = 5.2 twice. None without bed runs.
     """
+    from validation.campaign import BED_STUDY
+    from validation.claims import select_runs
+
     rows = _bed_runs(table)
     if rows.empty:
         return None
-    rows = rows[rows["backend"] == "sph"] if (rows["backend"] == "sph").any() else rows
-    k = rows["permeability"].to_numpy(float)
-    columns = dict(_correlation_columns(rows))
-    if "ergun_permeability" in rows:
-        columns = {"Ergun": "ergun_permeability", **columns}
+    study = pd.concat([select_runs(rows, BED_STUDY, backend) for backend in rows["backend"].unique()])
+    rows = rows.drop(index=study.index)
+    if rows.empty:
+        return None
     records = []
-    for name, column in columns.items():
-        value = rows[column].to_numpy(float)
-        diff = 100.0 * np.abs(value - k) / k
-        diff = diff[np.isfinite(diff)]
-        seed_avg, seed_median = SEED_CORRELATION_DIFFERENCES.get(name, _SEED_OTHERS if name != "Ergun" else ("-", "-"))
-        records.append({"correlation": name, "beds": int(diff.size),
-                        "average difference [%]": float(diff.mean()) if diff.size else float("nan"),
-                        "median difference [%]": float(np.median(diff)) if diff.size else float("nan"),
-                        "seed average [%]": seed_avg, "seed median [%]": seed_median})
+    backends = sorted(rows["backend"].unique(), key=lambda name: (name != "sph", name))
+    for backend in backends:
+        runs = rows[rows["backend"] == backend]
+        k = runs["permeability"].to_numpy(float)
+        columns = dict(_correlation_columns(runs))
+        if "ergun_permeability" in runs:
+            columns = {"Ergun": "ergun_permeability", **columns}
+        for name, column in columns.items():
+            value = runs[column].to_numpy(float)
+            diff = 100.0 * np.abs(value - k) / k
+            diff = diff[np.isfinite(diff)]
+            seed_avg, seed_median = SEED_CORRELATION_DIFFERENCES.get(name, _SEED_OTHERS if name != "Ergun"
+                                                                     else ("-", "-"))
+            records.append({"against": backend, "correlation": name, "beds": int(diff.size),
+                            "D/dp": f"{runs['param_diameter_ratio'].min():g}-{runs['param_diameter_ratio'].max():g}",
+                            "average difference [%]": float(diff.mean()) if diff.size else float("nan"),
+                            "median difference [%]": float(np.median(diff)) if diff.size else float("nan"),
+                            "seed average [%]": seed_avg, "seed median [%]": seed_median})
     return pd.DataFrame(records)
 
 
@@ -450,7 +465,7 @@ def bed_study_convergence(table: pd.DataFrame):
 def bed_resolution_figure(table: pd.DataFrame) -> Figure | None:
     """The SPH bed permeability against resolution beside the FEM on the same packing.
 
-    Left: k against particles across D (SPH) with the FEM values (3-5 elements per d_p) as
+    Left: k against particles across D (SPH) with the FEM values (one per mesh) as
     lines and, where the SPH study is monotonic, its Richardson value with the fine-grid
     GCI band. Right: |k_SPH / k_FEM - 1| against particles across D, log-log. None without
     SPH runs of the study.

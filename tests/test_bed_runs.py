@@ -208,6 +208,29 @@ def test_report_draws_the_bed_figures_and_table():
     assert "Reichelt" in build.render_html(report)
 
 
+def test_bed_correlation_table_has_one_block_per_backend_without_the_study_bed():
+    import pandas as pd
+
+    from reports import figures
+    from validation.campaign import BED_STUDY
+
+    sph = _bed_table()
+    fem = sph.iloc[:1].copy()
+    fem["backend"], fem["resolution"] = "fem", 3.0
+    fem["permeability"] = fem["ergun_permeability"] / 0.8  # Ergun 20 % below the FEM
+    study = sph.iloc[:1].copy()
+    study["param_length_in_particle_diameters"] = BED_STUDY.length_in_particle_diameters
+    study["permeability"] = 1e3 * study["ergun_permeability"]  # would dominate the averages
+    differences = figures.bed_correlation_table(pd.concat([sph, fem, study], ignore_index=True))
+    assert list(differences["against"].unique()) == ["sph", "fem"]
+    ergun = differences.set_index(["against", "correlation"]).loc[("fem", "Ergun")]
+    assert ergun["beds"] == 1 and ergun["D/dp"] == "5.2-5.2"
+    assert ergun["median difference [%]"] == pytest.approx(20.0)
+    ergun = differences.set_index(["against", "correlation"]).loc[("sph", "Ergun")]
+    assert ergun["beds"] == 3 and ergun["D/dp"] == "5.2-15.1"
+    assert ergun["average difference [%]"] == pytest.approx(100 * (1 - 1 / 1.2))
+
+
 def test_report_without_bed_runs_says_so():
     import pandas as pd
 

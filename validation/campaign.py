@@ -450,6 +450,19 @@ QUICK_BED_RESOLUTION = 24.0
 BED_STUDY = PackedBed(diameter_ratio=5.2, superficial_velocity=BED_SUPERFICIAL_VELOCITY,
                       length_in_particle_diameters=3.25)
 BED_STUDY_RESOLUTIONS = (24.0, 32.0, 40.0, 48.0, 64.0, 80.0)
+# The FEM beside it, elements per d_p (reference.bed: the mesh has no asymptotic range at
+# the contacts, so the finest mesh that fits the machine is the reference).
+BED_STUDY_FEM_RESOLUTIONS = (3.0, 4.0, 5.0, 6.0)
+
+
+# The seed's beds beyond 5.2 that the paper tier also runs with the FEM (see paper_tier).
+# Measured 2026-12-15 at 3 elements per d_p: 6.6 gives k in 6.5 min (82,000 elements);
+# 5.8 is refused by reference.meshes.shrink_spheres (a shrunk sphere 1e-10 m from a periodic
+# plane: the mesh would have sliver faces) and 7.5 meshed for 23 min and then failed in the
+# inverse isoparametric map of a curved element (reference.mapping); the larger ratios'
+# slices (4-6 d_p long, to hold 13 SPH spacings) need 0.3-0.9 million elements, beyond
+# this machine's memory.
+FEM_BED_SWEEP_RATIOS = (6.6,)
 
 
 def paper_beds() -> tuple[PackedBed, ...]:
@@ -487,10 +500,13 @@ def paper_tier() -> list[TierEntry]:
         # seed's smallest D/dp: FEM at h = d_p / 3, / 4, / 5, about 1-2 minutes each here
         # (k against mesh size and shrink: reference.bed).
         TierEntry((QUICK_BED,), ("fem",), (3.0, 4.0, 5.0)),
+        # and on the packings of FEM_BED_SWEEP_RATIOS at 3 elements per d_p (on the study bed
+        # within 2.6 % of 6 per d_p): a second estimate of k beside the SPH at the seed's resolution.
+        TierEntry(tuple(b for b in paper_beds() if b.diameter_ratio in FEM_BED_SWEEP_RATIOS), ("fem",), (3.0,)),
         # The resolution study of the SPH bed permeability on one packing, with the FEM on
         # the same packing (claims.claim_bed_sph_vs_fem).
         TierEntry((BED_STUDY,), ("sph",), BED_STUDY_RESOLUTIONS),
-        TierEntry((BED_STUDY,), ("fem",), (3.0, 4.0, 5.0)),
+        TierEntry((BED_STUDY,), ("fem",), BED_STUDY_FEM_RESOLUTIONS),
     ]
 
 
