@@ -416,6 +416,8 @@ def bed_correlation_table(table: pd.DataFrame) -> pd.DataFrame | None:
     for backend in backends:
         runs = rows[rows["backend"] == backend]
         k = runs["permeability"].to_numpy(float)
+        low, high = runs["param_diameter_ratio"].min(), runs["param_diameter_ratio"].max()
+        ratios = f"{low:g}" if low == high else f"{low:g}-{high:g}"
         columns = dict(_correlation_columns(runs))
         if "ergun_permeability" in runs:
             columns = {"Ergun": "ergun_permeability", **columns}
@@ -426,9 +428,10 @@ def bed_correlation_table(table: pd.DataFrame) -> pd.DataFrame | None:
             seed_avg, seed_median = SEED_CORRELATION_DIFFERENCES.get(name, _SEED_OTHERS if name != "Ergun"
                                                                      else ("-", "-"))
             records.append({"against": backend, "correlation": name, "beds": int(diff.size),
-                            "D/dp": f"{runs['param_diameter_ratio'].min():g}-{runs['param_diameter_ratio'].max():g}",
-                            "average difference [%]": float(diff.mean()) if diff.size else float("nan"),
-                            "median difference [%]": float(np.median(diff)) if diff.size else float("nan"),
+                            "D/dp": ratios,
+                            # one decimal: the seed's columns are whole per cent
+                            "average difference [%]": round(float(diff.mean()), 1) if diff.size else float("nan"),
+                            "median difference [%]": round(float(np.median(diff)), 1) if diff.size else float("nan"),
                             "seed average [%]": seed_avg, "seed median [%]": seed_median})
     return pd.DataFrame(records)
 

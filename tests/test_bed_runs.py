@@ -199,7 +199,7 @@ def test_report_draws_the_bed_figures_and_table():
     reichelt = differences.set_index("correlation").loc["Reichelt"]
     assert reichelt["beds"] == 3 and reichelt["seed median [%]"] == "26"
     ergun = differences.set_index("correlation").loc["Ergun"]
-    assert ergun["median difference [%]"] == pytest.approx(100 * (1 - 1 / 1.2))
+    assert ergun["median difference [%]"] == pytest.approx(100 * (1 - 1 / 1.2), abs=0.05)
     report = build.collect_report(table, "quick")
     titles = [title for title, _ in report.figures]
     for title in (build.BED_PERMEABILITY_TITLE, build.BED_DARCY_TITLE, build.BED_PROFILE_TITLE):
@@ -224,11 +224,11 @@ def test_bed_correlation_table_has_one_block_per_backend_without_the_study_bed()
     differences = figures.bed_correlation_table(pd.concat([sph, fem, study], ignore_index=True))
     assert list(differences["against"].unique()) == ["sph", "fem"]
     ergun = differences.set_index(["against", "correlation"]).loc[("fem", "Ergun")]
-    assert ergun["beds"] == 1 and ergun["D/dp"] == "5.2-5.2"
-    assert ergun["median difference [%]"] == pytest.approx(20.0)
+    assert ergun["beds"] == 1 and ergun["D/dp"] == "5.2"
+    assert ergun["median difference [%]"] == pytest.approx(20.0, abs=0.05)
     ergun = differences.set_index(["against", "correlation"]).loc[("sph", "Ergun")]
     assert ergun["beds"] == 3 and ergun["D/dp"] == "5.2-15.1"
-    assert ergun["average difference [%]"] == pytest.approx(100 * (1 - 1 / 1.2))
+    assert ergun["average difference [%]"] == pytest.approx(100 * (1 - 1 / 1.2), abs=0.05)
 
 
 def test_report_without_bed_runs_says_so():
