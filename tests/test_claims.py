@@ -162,6 +162,21 @@ def test_bed_sph_against_fem_claim_judges_the_finest_sph_run_and_reports_the_stu
     assert claims_module.claim_bed_sph_vs_fem(table[table["backend"] == "sph"]).passed is None
 
 
+def test_bed_ergun_claim_averages_the_large_ratios_and_says_how_resolved_they_are():
+    from validation.campaign import paper_beds
+
+    beds = [b for b in paper_beds() if b.diameter_ratio >= 10.0]
+    rows = [_row(b, "sph", 32, permeability=(1.1 + 0.1 * i) * 1e-13, ergun_permeability=1e-13)
+            for i, b in enumerate(beds)]
+    claim = claims_module.claim_bed_ergun_large_ratio(pd.DataFrame(rows))
+    assert claim.measured == pytest.approx(1.25) and claim.passed is False  # 1.1 ... 1.4: mean 25 % above
+    # d_p / h = 32 / (D/dp) with h = L0 (validation.bed_runs.BED_SPH_PARAMETERS)
+    assert "3.1, 2.8, 2.4, 2.1 smoothing lengths" in claim.note
+    rows = [_row(b, "sph", 32, permeability=1.1e-13, ergun_permeability=1e-13) for b in beds]
+    assert claims_module.claim_bed_ergun_large_ratio(pd.DataFrame(rows)).passed is True
+    assert claims_module.claim_bed_ergun_large_ratio(pd.DataFrame(rows[:3])).passed is None
+
+
 def test_bed_study_uses_one_packing_at_every_resolution():
     from validation.bed_runs import bed_packing
     from validation.campaign import BED_STUDY, BED_STUDY_RESOLUTIONS

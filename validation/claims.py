@@ -444,8 +444,16 @@ def claim_bed_ergun_large_ratio(table: pd.DataFrame) -> Claim:
                         _why_missing(rows, "sph", "the D/dp >= 10 seed beds at 32 across") +
                         f" ({len(ok)} of {len(beds)} ok)")
     ratios = ok["permeability"].astype(float) / ok["ergun_permeability"].astype(float)
+    # what the study bed says about these runs: its SPH k is within 5 % of the FEM's only
+    # from d_p ~ 15 h (validation.bed_runs, "Resolution")
+    from validation.bed_runs import BED_SPH_PARAMETERS
+
+    spans = ok["resolution"].astype(float) / (ok["param_diameter_ratio"].astype(float)
+                                              * BED_SPH_PARAMETERS["h_over_spacing"])  # d_p / h
     return _judge(name, statement, float(ratios.mean()), 1.0, tolerance, source,
-                  note=f"k_SPH / k_Ergun: {', '.join(f'{r:.3g}' for r in ratios)}")
+                  note=f"k_SPH / k_Ergun: {', '.join(f'{r:.3g}' for r in ratios)}; d_p spans "
+                       f"{', '.join(f'{n:.1f}' for n in spans)} smoothing lengths (the study bed's SPH k "
+                       f"is within 5 % of the FEM's from ~15)")
 
 
 def _resolution_study_note(resolutions: np.ndarray, values: np.ndarray) -> str:
