@@ -108,7 +108,9 @@ class PackedTubeResult:
     N; their sum ``drag_total_traction`` should equal ``drag_body_force`` = f
     V_fluid (mesh) to the discretisation error.  ``smallest_sphere_gap`` /
     ``smallest_wall_gap``: narrowest gaps after shrinking, m.  ``n_straightened``:
-    curved elements made straight (:func:`reference.meshes.packed_tube`).
+    curved elements made straight (:func:`reference.meshes.packed_tube`).  ``z_shift``:
+    how far along z (m, modulo L) the slice's origin was moved off a sphere's pole
+    (:func:`reference.meshes.periodic_plane_shift`); the solution is in those coordinates.
     """
 
     tube_radius: float
@@ -136,6 +138,7 @@ class PackedTubeResult:
     residual: float
     mesh_time_s: float
     wall_time_s: float
+    z_shift: float = 0.0
     solution: object = field(repr=False, compare=False)
 
     def write_vtk(self, path):
@@ -222,7 +225,7 @@ def solve_packed_tube(tube_radius, length, centres, radii, mesh_size,
         drag_total_traction=drag_spheres + drag_tube,
         drag_body_force=body_force_density * fluid_volume,
         smallest_sphere_gap=bed.smallest_sphere_gap,
-        smallest_wall_gap=bed.smallest_wall_gap, n_straightened=n_straightened,
+        smallest_wall_gap=bed.smallest_wall_gap, n_straightened=n_straightened, z_shift=bed.z_shift,
         n_dofs=solution.n_dofs, n_elements=geometry.mesh.nelements,
         iterations=solution.iterations, residual=solution.residual,
         mesh_time_s=mesh_time, wall_time_s=time.perf_counter() - start,

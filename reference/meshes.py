@@ -17,7 +17,7 @@ import math
 import os
 import tempfile
 from contextlib import contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import gmsh
 import numpy as np
@@ -462,6 +462,8 @@ class PackedTubeGeometry:
 
     ``smallest_sphere_gap`` and ``smallest_wall_gap`` are the narrowest gaps after
     shrinking, sphere-sphere (periodic images included) and sphere-tube wall, m.
+    ``z_shift``: the translation along z (m, modulo ``length``) that took the input
+    centres to ``centres`` (:func:`periodic_plane_shift`; 0 unless a plane had to move).
     """
 
     tube_radius: float
@@ -471,6 +473,7 @@ class PackedTubeGeometry:
     shrink: float
     smallest_sphere_gap: float
     smallest_wall_gap: float
+    z_shift: float = 0.0
 
     @property
     def porosity(self):
@@ -552,6 +555,37 @@ def shrink_spheres(tube_radius, length, centres, radii, shrink=DEFAULT_SHRINK):
                               float(sphere_gap[2]), float(wall_gap.min(initial=math.inf)))
 
 
+def periodic_plane_shift(length, z, radii, clearance):
+    """The smallest shift s >= 0 (m) with every surface ``clearance`` away from the planes.
+
+    A periodic slice of a bed is the same bed for any origin along z, so where a sphere's
+    pole lies within ``clearance`` of z = 0 or z = L (which :func:`shrink_spheres`
+    refuses: the plane would cut it in a tiny circle, sliver faces) the slice can be
+    translated instead.  With z' = (z + s) mod L the forbidden shifts are those with
+    |z' - r| or |z' + r - L| under ``clearance`` for some sphere: two intervals per
+    sphere; the answer is 0 or the upper end of one of them.
+
+    >>> periodic_plane_shift(1.0, [0.5], [0.2], 0.01)
+    0.0
+    >>> round(periodic_plane_shift(1.0, [0.2 + 1e-6], [0.2], 0.01), 6)
+    0.009999
+    """
+    z = np.asarray(z, dtype=float)
+    radii = np.asarray(radii, dtype=float)
+    # s is forbidden near (a - z) mod L, a = r or L - r, i.e. where z' = a
+    centres = np.concatenate([radii - z, length - radii - z]) % length
+
+    def allowed(shift):
+        offset = (shift - centres + 0.5 * length) % length - 0.5 * length  # periodic distance, signed
+        return bool(np.all(np.abs(offset) >= clearance))
+
+    for shift in np.sort(np.concatenate([[0.0], (centres + clearance * (1.0 + 1e-6)) % length])):
+        if allowed(shift):
+            return float(shift)
+    raise ValueError(f"no origin along z keeps every sphere {clearance:g} m from a periodic plane "
+                     f"(length = {length:g} m, {len(z)} spheres)")
+
+
 def _bed_length_scale(tube_radius, radii):
     """The mean sphere diameter d_p, m; the tube radius for an empty tube."""
     return 2.0 * float(np.mean(radii)) if len(radii) else float(tube_radius)
@@ -584,7 +618,9 @@ def packed_tube(tube_radius, length, centres, radii, mesh_size, shrink=DEFAULT_S
     The tube x^2 + y^2 < R^2, 0 < z < L is periodic along z (faces z = 0 and z = L
     matched node for node); spheres that cross z = 0 or z = L are cut out together
     with their periodic images at z +- L.  Spheres are shrunk first (see
-    :func:`shrink_spheres`).  The model is built in units of the mean sphere diameter
+    :func:`shrink_spheres`); where a shrunk sphere's pole would nearly touch z = 0 or
+    z = L, the slice is translated along z first (:func:`periodic_plane_shift`; the
+    returned geometry's ``z_shift``).  The model is built in units of the mean sphere diameter
     d_p, the bed's length scale, and ``mesh_size`` is the largest element edge over
     d_p, in (0, 1] (over the tube radius R for an empty tube, n = 0: the Poiseuille
     check).
@@ -608,7 +644,18 @@ def packed_tube(tube_radius, length, centres, radii, mesh_size, shrink=DEFAULT_S
     if contact_size is not None and not 0.0 < contact_size <= mesh_size:
         raise ValueError(f"contact_size must lie in (0, mesh_size = {mesh_size}] (over d_p) or be None, "
                          f"got {contact_size}")
-    bed = shrink_spheres(tube_radius, length, centres, radii, shrink)
+    # move the periodic planes off any shrunk sphere's pole (the bed is the same bed)
+    # (malformed input is left to shrink_spheres to name)
+    centres, radii = np.array(centres, dtype=float), np.asarray(radii, dtype=float)
+    shift = 0.0
+    if centres.ndim == 2 and centres.shape[1] == 3 and radii.shape == (len(centres),) and 0.0 < shrink < 0.5 \
+            and length > 0.0 and np.all((centres[:, 2] >= 0.0) & (centres[:, 2] < length)):
+        shift = periodic_plane_shift(length, centres[:, 2], radii * (1.0 - shrink),
+                                     _PLANE_CLEARANCE * _bed_length_scale(tube_radius, radii))
+    if shift:
+        centres[:, 2] = np.mod(centres[:, 2] + shift, length)
+        centres[centres[:, 2] >= length, 2] = 0.0  # a rounding of mod: L is the plane z = 0
+    bed = replace(shrink_spheres(tube_radius, length, centres, radii, shrink), z_shift=shift)
     scale = _bed_length_scale(tube_radius, bed.radii / (1.0 - shrink))
     radius, period = bed.tube_radius / scale, bed.length / scale
     lower, upper = (-radius, -radius, 0.0), (radius, radius, period)

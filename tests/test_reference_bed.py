@@ -11,9 +11,11 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from reference.bed import solve_packed_tube
-from reference.meshes import shrink_spheres
+from reference.meshes import periodic_plane_shift, shrink_spheres
 
 RADIUS = 100e-6  # tube radius R, m (the seed's D = 200 um)
 
@@ -105,6 +107,46 @@ def test_bad_beds_are_refused_naming_the_parameter(kwargs, match):
     arguments.update(kwargs)
     with pytest.raises(ValueError, match=match):
         shrink_spheres(**arguments)
+
+
+def _plane_clearances(length, z, radii):
+    """Distance of each sphere's poles from the nearest periodic plane (z in [0, L))."""
+    return np.minimum(np.abs(z - radii), np.abs(z + radii - length))
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.tuples(st.floats(0.0, 0.999), st.floats(0.05, 0.3)), min_size=0, max_size=40),
+       st.floats(1e-6, 1e-3))
+def test_the_plane_shift_clears_every_pole_and_is_zero_when_nothing_needs_it(spheres, clearance):
+    length = 1.0
+    z = np.array([zi for zi, _ in spheres])
+    radii = np.array([r for _, r in spheres])
+    shift = periodic_plane_shift(length, z, radii, clearance)
+    assert 0.0 <= shift < length
+    moved = np.mod(z + shift, length)
+    assert np.all(_plane_clearances(length, moved, radii) >= clearance)
+    if np.all(_plane_clearances(length, z, radii) >= clearance):
+        assert shift == 0.0
+
+
+def test_a_sphere_pole_on_a_periodic_plane_moves_the_origin_not_the_answer():
+    # One sphere on the axis (as in the bracket test) whose shrunk pole lies 1e-10 m above
+    # z = 0: shrink_spheres refuses that slice (sliver faces), packed_tube translates it.
+    # A translated periodic slice is the same flow, so k equals the centred sphere's up to
+    # the mesh's dependence on where the planes cut the sphere: measured at h = 0.35 d_p,
+    # k / (R^2 / 8) = 0.70323 / 0.70300 / 0.70320 with the sphere at L / 2, L / 4 and its pole
+    # 0.1 d_p from z = 0 (0.03 % spread; 1 % at h = 0.5 d_p, 0.01 % at 0.25), so 0.3 % here.
+    length, shrink = 1.5 * RADIUS, 0.01
+    a = 0.15 * RADIUS
+    pole = [[0.0, 0.0, a + 1e-10]]
+    with pytest.raises(ValueError, match="periodic plane"):
+        shrink_spheres(RADIUS, length, pole, [a / (1.0 - shrink)], shrink=shrink)
+    shifted = solve_packed_tube(RADIUS, length, pole, [a / (1.0 - shrink)], 0.35, shrink=shrink)
+    centred = solve_packed_tube(RADIUS, length, [[0.0, 0.0, 0.5 * length]], [a / (1.0 - shrink)], 0.35,
+                                shrink=shrink)
+    assert 0.0 < shifted.z_shift < 0.01 * length and centred.z_shift == 0.0
+    assert shifted.permeability / centred.permeability == pytest.approx(1.0, abs=3e-3)
+    assert shifted.porosity_exact == pytest.approx(centred.porosity_exact, rel=1e-12)
 
 
 def test_bad_mesh_size_is_refused():
