@@ -175,7 +175,7 @@ BED_STUDY_TITLE = "Packed-bed resolution study: SPH against FEM on one packing"
 CAPTIONS.update({
     BED_PERMEABILITY_TITLE: (
         "SPH permeability k = mu U / (dP/L) from the Darcy fit (validation.bed_runs), finest run per D/dp, and "
-        "the FEM's on the same packings where the campaign has it (squares; the paper tier meshes D/dp = 5.2 "
+        "the FEM's on the same packings where the campaign has it (squares; the paper tier meshes D/dp = 5.2, 5.8 "
         "and 6.6, spheres shrunk by 1 %), against Ergun (seed eq 2) and the wall-corrected correlations, all "
         "at the porosity of each generated packing (Lubachevsky-Stillinger, validation.packing; the seed used "
         "tomography beds). Right: mean porosity of the packings and of the SPH particles (sum m/rho over the "

@@ -456,13 +456,13 @@ BED_STUDY_FEM_RESOLUTIONS = (3.0, 4.0, 5.0, 6.0)
 
 
 # The seed's beds beyond 5.2 that the paper tier also runs with the FEM (see paper_tier).
-# Measured 2026-12-15 at 3 elements per d_p: 6.6 gives k in 6.5 min (82,000 elements);
-# 5.8 is refused by reference.meshes.shrink_spheres (a shrunk sphere 1e-10 m from a periodic
-# plane: the mesh would have sliver faces) and 7.5 meshed for 23 min and then failed in the
-# inverse isoparametric map of a curved element (reference.mapping); the larger ratios'
-# slices (4-6 d_p long, to hold 13 SPH spacings) need 0.3-0.9 million elements, beyond
-# this machine's memory.
-FEM_BED_SWEEP_RATIOS = (6.6,)
+# Measured 2026-12-15 at 3 elements per d_p: 5.8 in 2.8 min (47,000 elements; its packing has
+# a sphere pole 1e-10 m from a periodic plane, which reference.meshes.packed_tube moves the
+# plane off), 6.6 in 6.5 min (82,000); 7.5 meshed for 23 min and then failed in the inverse
+# isoparametric map of a curved element (reference.mapping); the larger ratios' slices
+# (4-6 d_p long, to hold 13 SPH spacings) need 0.3-0.9 million elements, beyond this
+# machine's memory.
+FEM_BED_SWEEP_RATIOS = (5.8, 6.6)
 
 
 def paper_beds() -> tuple[PackedBed, ...]:
