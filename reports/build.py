@@ -198,7 +198,13 @@ CAPTIONS.update({
         "which reference.bed measures to raise k by ~11 %, and a mesh error of a few %). The seed's columns are "
         "its SPH against its tomography beds. Where the SPH is under-resolved (see the resolution study) its "
         "rows measure the SPH error as much as the correlations'; the FEM rows are the better-resolved "
-        "comparison, over the D/dp they cover."),
+        "comparison, over the D/dp they cover. In the Darcy limit Mehta-Hawley's and Reichelt's permeabilities "
+        "are the same function (K = 150 A_w^2; they differ only in the inertial term), so their rows coincide; "
+        "the seed's different numbers for the two cannot come from these forms at low Re. Against the seed: "
+        "the FEM rows agree with its ranking (Reichelt's wall correction far closer than Foumeny's; Ergun off "
+        "by tens of per cent at small D/dp), but the SPH at the seed's resolution does not approach Ergun above "
+        "D/dp = 10 as the seed's does (claim sph-beds-ergun-large-ratio): there d_p spans 2-3 smoothing "
+        "lengths, where the study bed's SPH k is several times too high."),
     BED_STUDY_TITLE: (
         "D/dp = 5.2, 3.25 d_p long (validation.campaign.BED_STUDY): the same 75 spheres at every SPH "
         "resolution and in the FEM mesh (spheres shrunk by 1 %). The Richardson value and its GCI are from "
