@@ -227,3 +227,14 @@ def test_cache_directory_defaults_to_cache_and_follows_the_environment(monkeypat
         run_campaign([RunSpec(SphereArray(), "fake", 4.0)], executor=pool, progress=False,
                      backends={"fake": fake}, version="test-1")
     assert len(list((tmp_path / "elsewhere").glob("*.json"))) == 1
+
+
+@pytest.mark.parametrize("tier", ["quick", "paper"])
+def test_every_run_of_a_tier_is_one_its_backend_declares(tier):
+    # an undeclared pair would only show up as an 'unsupported' row after hours of campaign
+    from validation.backends import BACKENDS, supports
+    from validation.campaign import tier_specs
+    from validation.cases import case_name
+
+    undeclared = [(case_name(s.case), s.backend) for s in tier_specs(tier) if not supports(BACKENDS[s.backend], s.case)]
+    assert not undeclared, f"{tier} tier lists runs its backends do not declare: {sorted(set(undeclared))}"

@@ -492,7 +492,8 @@ def paper_tier() -> list[TierEntry]:
                   (16.0, 32.0, 64.0)),
         # Channels: SPH refinement beyond the quick tier.
         TierEntry((PlanePoiseuille(),), ("sph",), (8.0, 16.0, 32.0, 64.0)),
-        TierEntry((RectangularDuct(), Pipe()), ("sph",), (8.0, 16.0, 32.0)),
+        # (the SPH backend declares the pipe but no rectangular duct: validation.backends)
+        TierEntry((Pipe(),), ("sph",), (8.0, 16.0, 32.0)),
         # The seed's micro-packed beds (SPH at the seed's L0 = 6.25 um, 32 across D), at the
         # bed runs' velocity BED_SUPERFICIAL_VELOCITY; the bed claims read these.
         TierEntry(paper_beds(), ("sph",), (32.0,)),
