@@ -201,8 +201,9 @@ CAPTIONS.update({
         "comparison, over the D/dp they cover. In the Darcy limit Mehta-Hawley's and Reichelt's permeabilities "
         "are the same function (K = 150 A_w^2; they differ only in the inertial term), so their rows coincide; "
         "the seed's different numbers for the two cannot come from these forms at low Re. Against the seed: "
-        "the FEM rows agree with its ranking (Reichelt's wall correction far closer than Foumeny's; Ergun off "
-        "by tens of per cent at small D/dp), but the SPH at the seed's resolution does not approach Ergun above "
+        "the FEM rows agree in part (Reichelt's wall correction far closer than Foumeny's; Ergun off by tens "
+        "of per cent at small D/dp), but find Cheng's and Eisfeld-Schnitzlein's as close as Reichelt's, where "
+        "the seed has them 160-344 % off; and the SPH at the seed's resolution does not approach Ergun above "
         "D/dp = 10 as the seed's does (claim sph-beds-ergun-large-ratio): there d_p spans 2-3 smoothing "
         "lengths, where the study bed's SPH k is several times too high."),
     BED_STUDY_TITLE: (
