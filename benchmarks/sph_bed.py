@@ -67,7 +67,8 @@ entries, 2 threads, quiet but for n = 24 / 32:
     80        15.4     108,142     2.031e-12   1.053       375   858 s
 
 (every velocity steady, R^2 >= 0.9999999999). At 80 across the SPH k is 5.3 % above the
-FEM's 1.928e-12 (5 elements per d_p, itself still rising ~0.8 % per refinement), where the
+FEM's 1.928e-12 at 5 elements per d_p and 4.5 % above its 1.944e-12 at 6 (the FEM still
+rising ~0.8 % per refinement: reference.bed), where the
 dense-array benchmark puts the recovery of the drag (d / h >~ 13-15). The study is
 monotonic but not yet asymptotic: the orders of successive triplets are 0.79 / 1.42 /
 3.38 / 1.49 (the lattice placement on the spheres, see the dense array), so Richardson
