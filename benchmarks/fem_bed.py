@@ -1,6 +1,6 @@
 """Benchmark of the FEM permeability of a packed bed (prints, asserts nothing).
 
-The bed is the one the harness gives both backends (``validation.backends.fem_bed_packing``:
+The bed is the one the harness gives both backends (``validation.adapters.fem.fem_bed_packing``:
 the SPH packing at ``--packing-resolution`` particles across D; default SPH's own default,
 32, a 2.27 d_p slice at D/d_p = 5.2).  For each (mesh size, shrink) it solves in a fresh
 process (so that its peak resident memory is its own) and prints elements, unknowns,
@@ -22,9 +22,9 @@ from concurrent.futures import ProcessPoolExecutor
 
 def _run_one(diameter_ratio, packing_resolution, mesh_size, shrink, contact_size):
     from reference.bed import solve_packed_tube
-    from validation.backends import fem_bed_packing
+    from validation.adapters.fem import fem_bed_packing
     from validation.cases import PackedBed
-    from validation.correlations import permeability_ergun
+    from validation.beds.correlations import permeability_ergun
 
     case = PackedBed(diameter_ratio=diameter_ratio)
     packing, note = fem_bed_packing(case, packing_resolution)

@@ -28,8 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
-from validation.packing import radial_porosity_profile, random_packing
-from validation.porosity import (
+from validation.beds.packing import radial_porosity_profile, random_packing
+from validation.beds.porosity import (
     mean_porosity_benyahia_oneil,
     mean_porosity_dixon,
     mean_porosity_foumeny,

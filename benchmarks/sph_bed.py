@@ -2,7 +2,7 @@
 
     python benchmarks/sph_bed.py --diameter-ratio 5.2 --n 32
 
-runs the bed pipeline of the harness (validation.bed_runs.run_packed_bed: a calibration
+runs the bed pipeline of the harness (validation.adapters.sph_bed.run_packed_bed: a calibration
 run and four body forces, each to steady state, Darcy fit through the origin) on one
 D/dp at n particles across the tube (the seed's L0 = 6.25 um in a 200 um tube is n = 32)
 and prints the particle count, the steps, the wall time, k, R^2 and k / Ergun. The
@@ -29,7 +29,7 @@ FEM on the D/dp = 5.2 packing (reference.bed, 1 % shrink): 1.82 / 1.83 / 1.85e-1
 resolved at the seed's own resolution. (The seed's Figure 8 quotes d_p = 26.5 um at
 D/dp = 15.1, i.e. D = 400 um, which contradicts its Table 2.)
 
-Resolution study on one packing (validation.campaign.BED_STUDY: D/dp = 5.2, 3.25 dp = 125 um
+Resolution study on one packing (validation.study.instances.BED_STUDY: D/dp = 5.2, 3.25 dp = 125 um
 long, the same 75 spheres at every resolution; the case's 2.2 dp would give a different
 packing at each, because the length is rounded to the spacing), measured 2026-12-14, 2
 threads, U = 1e-4 m/s, each point the Darcy fit of four steady runs (R^2 >= 0.999996):
@@ -53,7 +53,7 @@ and must level off near the FEM value), so at the seed's 32 across its discretis
 error is a factor of 5, not a few per cent. The paper tier runs this study
 (claim sph-bed-k-vs-fem).
 
-The beds' parameters since 2026-12-14 (validation.bed_runs.BED_SPH_PARAMETERS: fixed
+The beds' parameters since 2026-12-14 (validation.adapters.sph_bed.BED_SPH_PARAMETERS: fixed
 particles, h = L0 instead of 1.5 L0, dummy velocities interpolated at their images; why:
 benchmarks/sph_dense_array.py), same bed and command, through the paper tier's campaign
 entries, 2 threads, quiet but for n = 24 / 32:
@@ -82,8 +82,8 @@ import argparse
 import resource
 import time
 
-from validation.bed_runs import run_packed_bed
-from validation.campaign import BED_SUPERFICIAL_VELOCITY
+from validation.adapters.sph_bed import run_packed_bed
+from validation.study.instances import BED_SUPERFICIAL_VELOCITY
 from validation.cases import PackedBed
 
 

@@ -10,12 +10,12 @@ the same packing at 24 / 32 / 40 / 48 particles across the tube with h = 1.5 L0
 within 2 % at 32 across. Is the bed's deficit of drag a defect of the bed runs (the tube,
 the packing, the contacts) or what the scheme gives for spheres resolved by so few
 particles in so dense an array?
-This runs the same scheme (the beds' parameters, validation.bed_runs.BED_SPH_PARAMETERS:
+This runs the same scheme (the beds' parameters, validation.adapters.sph_bed.BED_SPH_PARAMETERS:
 dummy walls, wall gap 0, fixed particles, h = L0) on a problem whose answer is known, the simple
 cubic array at a solid fraction near the bed's (Zick & Homsy 1982 tabulate c = 0.45; the
 bed's is 0.57), with the sphere diameter in smoothing lengths swept over the bed's range.
 The flow rate is held and the holding force is judged steady to 1e-3, as in
-validation.sph_runs.run_sphere_array. Cells of fewer than 13 particles are run as 2 x 2 x 2
+validation.adapters.sph.run_sphere_array. Cells of fewer than 13 particles are run as 2 x 2 x 2
 or 3 x 3 x 3 cells in one box (``sphere_in_periodic_cell(spheres_per_side=...)``).
 
 Measured 2026-12-14 (1-2 threads, machine shared with other runs), c = 0.45, K_ZH = 28.1,
@@ -48,7 +48,7 @@ h = 1.5 L0 at 12 per cell (the same h as 1.0 L0 at 8) gives 0.597 (``--h-over-sp
 The dummies' velocity rule matters less: with the nearest fluid particle's velocity
 instead of the interpolated one, h = 1.5 L0, 0.854 / 0.935 at 16 / 24 per cell (against
 0.894 / 0.984). The seed's mirror walls (``--mirror``, wall gap 0.5 L0) give 1.018 at 16
-per cell, h = 1.5 L0, but cannot run the beds (validation.bed_runs, "Stability").
+per cell, h = 1.5 L0, but cannot run the beds (validation.adapters.sph_bed, "Stability").
 
 The bed at D/dp = 5.2 with the same parameters (validation/bed_runs.py, "Resolution"):
 k / k_FEM = 4.20 / 2.92 / 1.61 / 1.25 at 24 / 32 / 48 / 64 across, d_p / h = 4.6 / 6.2 /
@@ -65,7 +65,8 @@ import time
 
 from reference.analytic import sphere_array_drag_zick_homsy
 from sph.setups import sphere_in_periodic_cell
-from validation.bed_runs import BED_SPH_PARAMETERS, minimum_periodic_cells
+from validation.adapters.sph_bed import BED_SPH_PARAMETERS
+from validation.beds.geometry import minimum_periodic_cells
 
 CELL_LENGTH = 40e-6  # [m]; K is scale-free in Stokes flow, this only sets the units
 # particles along the periodic box: the beds' minimum (13, for h up to 1.5 L0), so that

@@ -49,7 +49,7 @@ K_PERIODIC = 2.8419  # simple cubic array at c = pi/48 (Zick & Homsy 1982; REFER
 
 
 def steady_run(n):
-    # as the harness runs it (validation.sph_runs.run_sphere_array): the flow rate held,
+    # as the harness runs it (validation.adapters.sph.run_sphere_array): the flow rate held,
     # steady when the holding force changes by < 1e-3 over windows of tau / 2
     sim = sphere_in_periodic_cell(n, hold_flow_rate=True)
     a, length = 50e-6, 200e-6

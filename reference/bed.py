@@ -19,7 +19,7 @@ the traction on all walls (spheres and tube) against the force balance f V_fluid
 
 Contacts and mesh size
 ----------------------
-The packings of :mod:`validation.packing` are jammed: neighbouring spheres are
+The packings of the harness (``validation.beds.packing``) are jammed: neighbouring spheres are
 ~1e-7 m apart (2.6e-6 d_p) and some ~0.1 % d_p off the wall, gaps no mesh resolves.
 So the spheres are shrunk about their centres (``shrink``, default 1 %), which opens
 gaps of ~2 shrink r between neighbours and ~shrink r at the wall, and changes the
@@ -28,63 +28,9 @@ mesh is refined towards the near-contacts (``contact_size``; otherwise about 10 
 the curved elements there invert and are straightened, and the unresolved gaps block
 flow), see :func:`reference.meshes.packed_tube`.
 
-Measured (D/d_p = 5.2, D = 200 um, the harness's packing: validation.backends.
-fem_bed_packing, seed 0, 52 spheres in a 2.27 d_p slice, packing porosity 0.4365,
-Ergun k = 2.582e-12 m^2; mu = 1e-3 Pa s; 2-core machine shared with other jobs, one
-thread; each a call of :func:`solve_packed_tube` in its own process, as
-``benchmarks/fem_bed.py`` makes them, 2026-12-13)
---------------------------------------------------------------------------------
-k [1e-12 m^2] against the mesh size h (over d_p) and the contact size c:
-
-    shrink  h     c        elements  MINRES  k      eps_mesh  balance  wall [s]  peak [GB]
-    1 %     0.30  none        14271    168  1.957  0.4761    +1.8 %       6      0.7
-    1 %     0.22  none        24752    206  1.815  0.4588    +0.3 %      15      1.2
-    1 %     0.16  none        45712    224  1.840  0.4541    -0.5 %      32      2.0
-    1 %     0.12  none        86173    245  1.867  0.4533    -0.9 %      89      3.5
-    1 %     0.30  0.075       49378    221  1.823  0.4540    -0.6 %      55      2.1
-    1 %     0.22  0.055       69456    223  1.840  0.4534    -1.0 %      67      2.9
-    1 %     0.20  0.05        77959    233  1.848  0.4533    -1.1 %     115      3.4
-    1 %     0.16  0.04       104277    240  1.862  0.4533    -1.2 %     139      4.2
-    1 %     0.22  0.0275     124685    226  1.859  0.4534    -1.1 %     158      5.0
-    0.5 %   0.30  none        14271    168  1.850  0.4674    +1.4 %      10      0.7
-    0.5 %   0.22  none        24471    203  1.717  0.4513    +0.4 %      13      1.2
-    0.5 %   0.16  none        45306    226  1.740  0.4463    -0.5 %      42      2.0
-    0.5 %   0.22  0.055       77066    237  1.743  0.4450    -1.0 %     104      3.2
-    2 %     0.30  none        14559    177  2.152  0.4889    +1.7 %       8      0.8
-    2 %     0.22  none        22384    198  2.022  0.4752    +0.8 %      16      1.1
-    2 %     0.16  none        45800    220  2.055  0.4700    -0.5 %      38      2.0
-    2 %     0.22  0.055       61018    221  2.050  0.4698    -1.1 %     218      2.6
-(the h = 0.20 row is the harness's default, ``python -m validation run packed-bed
---backend fem --param diameter_ratio=5.2 --json``; balance: traction on all walls
-over f V_fluid, minus 1; wall: the whole solve,
-meshing included, in a process of its own; exact porosity of the shrunk beds:
-0.4449, 0.4532, 0.4696 for 0.5, 1, 2 %.  The 2 % / c = 0.055 run overlapped others.)
-
-What it says:
-
-* Mesh: no asymptotic range.  At 1 % shrink, with the contacts refined at c = h/4
-  (the harness's setting), k rises by +0.9 % from h = 0.3 to 0.22 and +1.2 % from
-  0.22 to 0.16: the increments do not shrink, so there is no observed order and no
-  Richardson estimate.  The three best-resolved meshes (h = 0.22 / c = 0.0275,
-  0.16 / 0.04, 0.12 unrefined) agree within 0.5 % (1.859-1.867), but halving c at
-  h = 0.22 still adds +1.0 % (1.840 -> 1.859): the gaps near contacts, which the
-  mesh resolves ever better, keep adding flow.  The discretisation error at 1 %
-  shrink is therefore at least ~2 % and not bounded by these data.  (Without contact
-  refinement the coarse meshes err the other way: the straightened elements add
-  fluid, 5 % at h = 0.3.)
-* Shrink: the largest effect.  At h = 0.22 with c = h/4, k = 1.743, 1.840, 2.050
-  for 0.5, 1, 2 % (+5.6 % from 0.5 to 1 %, +11.4 % from 1 to 2 %; unrefined at
-  h = 0.16: 1.740, 1.840, 2.055); the quadratic through the three points gives
-  k(shrink -> 0) = 1.651 (unrefined h = 0.16: 1.645), i.e. the default 1 % shrink
-  raises k by about 11 % over the touching bed.  (Ergun's eps^3 / (1 - eps)^2 would predict
-  +19 % from the packing's porosity 0.4365 to the 1 % shrunk 0.4532: the solid removed at the contacts carries
-  little flow.)
-* So the FEM estimate for the packing itself is k ~ 1.65e-12 m^2 (shrink -> 0),
-  plus the few % that better-resolved gaps add: 0.64-0.67 x Ergun at the packing
-  porosity.  Uncertainty of the harness's k (1 % shrink, h = 0.2, c = h/4) as an
-  estimate of the touching bed's: about +11 % from the shrink (known sign: k too
-  high) and -2 % or more from the gaps (k too low).
-* MINRES: 168-245 iterations to rtol 1e-8 over a 7x range of elements.
+What was measured on the seed's D/dp = 5.2 bed (k against the mesh size, the contact size
+and the shrink; no asymptotic range in the mesh, about +11 % from the default 1 % shrink) is
+in ``docs/2026-12-13-fem-bed.md``.
 """
 
 import math

@@ -41,15 +41,11 @@ from matplotlib.figure import Figure  # noqa: E402
 from reports import figures  # noqa: E402
 from validation.backends import BACKENDS, supports, unavailable_reason  # noqa: E402
 from validation.cases import CASES  # noqa: E402
-from validation.campaign import (  # noqa: E402
-    campaign_executor,
-    code_version,
-    default_cache_dir,
-    git_commit,
-    run_campaign,
-    tier_specs,
-)
-from validation.claims import Claim, claims_for_tier, evaluate_claims  # noqa: E402
+from validation.cache import code_version, default_cache_dir, git_commit  # noqa: E402
+from validation.campaign import campaign_executor, run_campaign  # noqa: E402
+from validation.claims import Claim, evaluate_claims  # noqa: E402
+from validation.study.claims import claims_for_tier  # noqa: E402
+from validation.study.tiers import tier_specs  # noqa: E402
 
 __all__ = ["Report", "build_report", "collect_report", "main", "provenance"]
 
@@ -174,10 +170,10 @@ BED_TABLE_TITLE = "Packed beds: relative difference of each correlation from the
 BED_STUDY_TITLE = "Packed-bed resolution study: SPH against FEM on one packing"
 CAPTIONS.update({
     BED_PERMEABILITY_TITLE: (
-        "SPH permeability k = mu U / (dP/L) from the Darcy fit (validation.bed_runs), finest run per D/dp, and "
+        "SPH permeability k = mu U / (dP/L) from the Darcy fit (validation.adapters.sph_bed), finest run per D/dp, and "
         "the FEM's on the same packings where the campaign has it (squares; the paper tier meshes D/dp = 5.2, 5.8 "
         "and 6.6, spheres shrunk by 1 %), against Ergun (seed eq 2) and the wall-corrected correlations, all "
-        "at the porosity of each generated packing (Lubachevsky-Stillinger, validation.packing; the seed used "
+        "at the porosity of each generated packing (Lubachevsky-Stillinger, validation.beds.packing; the seed used "
         "tomography beds). Right: mean porosity of the packings and of the SPH particles (sum m/rho over the "
         "tube volume; the lattice does not fill the pores exactly) against Foumeny's correlation (seed eq 7). "
         "Read the SPH points with the bed resolution study below: on its packing (D/dp = 5.2) the SPH k is "
@@ -194,7 +190,7 @@ CAPTIONS.update({
         "sum (m/rho) u_z / V_annulus over U (bins of one particle spacing), at the fastest run."),
     BED_TABLE_TITLE: (
         "|k_correlation - k| / k over the beds of the sweep, k from SPH (finest run per bed) and, in its own "
-        "rows, from the FEM on the same packings (validation.backends.fem_packed_bed: spheres shrunk by 1 %, "
+        "rows, from the FEM on the same packings (validation.adapters.fem.fem_packed_bed: spheres shrunk by 1 %, "
         "which reference.bed measures to raise k by ~11 %, and a mesh error of a few %). The seed's columns are "
         "its SPH against its tomography beds. Where the SPH is under-resolved (see the resolution study) its "
         "rows measure the SPH error as much as the correlations'; the FEM rows are the better-resolved "
@@ -207,7 +203,7 @@ CAPTIONS.update({
         "D/dp = 10 as the seed's does (claim sph-beds-ergun-large-ratio): there d_p spans 2-3 smoothing "
         "lengths, where the study bed's SPH k is several times too high."),
     BED_STUDY_TITLE: (
-        "D/dp = 5.2, 3.25 d_p long (validation.campaign.BED_STUDY): the same 75 spheres at every SPH "
+        "D/dp = 5.2, 3.25 d_p long (validation.study.instances.BED_STUDY): the same 75 spheres at every SPH "
         "resolution and in the FEM mesh (spheres shrunk by 1 %). The Richardson value and its GCI are from "
         "the three finest SPH runs (Celik et al. 2008); the dense-array benchmark "
         "(benchmarks/sph_dense_array.py) says the SPH drag is recovered once d_p spans ~15 smoothing lengths."),

@@ -137,18 +137,18 @@ def drag_coefficient_figure(table: pd.DataFrame, re_range: tuple[float, float] =
     """The seed's Figure 3 redone: C_d of the sphere in the seed's cell against Re.
 
     Curves: Clift, Grace & Weber (isolated sphere) and the periodic-array Stokes drag
-    C_d = 24 K / Re (the right reference for this cell, see REFERENCES.md); points:
+    C_d = 24 K / Re (the right reference for this cell, see docs/reference-facts.md); points:
     the SPH and FEM runs of ``sphere-array`` at the seed's solid fraction (the finest
     resolution of each Re).
     """
-    from validation import correlations
+    from validation import drag
     from validation.references import drag_coefficient_from_K
 
     seed = SphereArray()
     re = np.geomspace(*re_range, 200)
     fig = Figure(figsize=(6.0, 4.5), layout="constrained")
     ax = fig.add_subplot()
-    ax.loglog(re, [correlations.clift_drag_coefficient(r) for r in re], "k-",
+    ax.loglog(re, [drag.clift_drag_coefficient(r) for r in re], "k-",
               label="Clift, Grace & Weber (1978), isolated sphere")
     K_periodic = reference_values(seed).get("K_periodic")
     if K_periodic is not None:
@@ -263,7 +263,7 @@ def _bed_runs(table: pd.DataFrame) -> pd.DataFrame:
     if rows.empty:
         return rows
     rows = rows.sort_values("resolution")
-    # the length is part of the packing (validation.campaign.BED_STUDY): another bed
+    # the length is part of the packing (validation.study.instances.BED_STUDY): another bed
     keys = ["backend", "param_diameter_ratio", "param_superficial_velocity", "param_packing_seed",
             "param_length_in_particle_diameters"]
     keys = [k for k in keys if k in rows]
@@ -271,22 +271,17 @@ def _bed_runs(table: pd.DataFrame) -> pd.DataFrame:
 
 
 def _correlation_columns(rows: pd.DataFrame) -> dict[str, str]:
-    """Wall correlation name -> its column ``k_<slug>`` in the bed records."""
-    from validation.correlations import WALL_CORRELATIONS
+    """Wall correlation name -> its column in the bed records (those present)."""
+    from validation.beds.correlations import WALL_CORRELATIONS, correlation_column
 
-    columns = {}
-    for name in WALL_CORRELATIONS:
-        slug = "_".join(name.lower().replace("&", " ").replace("-", " ").split())
-        if f"k_{slug}" in rows:
-            columns[name] = f"k_{slug}"
-    return columns
+    return {name: correlation_column(name) for name in WALL_CORRELATIONS if correlation_column(name) in rows}
 
 
 def bed_permeability_figure(table: pd.DataFrame) -> Figure | None:
     """The seed's Figures 6 and 7 redone: permeability against D/dp.
 
     SPH and FEM (finest run per D/dp and backend), Ergun at each packing's porosity (seed eq 2) and every wall
-    correlation of ``validation.correlations.WALL_CORRELATIONS`` at the same porosity;
+    correlation of ``validation.beds.correlations.WALL_CORRELATIONS`` at the same porosity;
     right panel: porosity of the packings against D/dp (the inset of Fig. 6). None
     without bed runs.
     """
@@ -316,7 +311,7 @@ def bed_permeability_figure(table: pd.DataFrame) -> Figure | None:
     if "sph_porosity" in rows:
         ax_eps.plot(ratio, rows["sph_porosity"], "o", color="C1", label="SPH particles, sum(m/rho)/V")
     try:
-        from validation.porosity import mean_porosity_foumeny
+        from validation.beds.porosity import mean_porosity_foumeny
 
         grid = np.linspace(min(ratio.min(), 5.0), max(ratio.max(), 16.0), 100)
         ax_eps.plot(grid, [mean_porosity_foumeny(r) for r in grid], "k-", lw=0.8, label="Foumeny (seed eq 7)")
@@ -397,11 +392,11 @@ def bed_correlation_table(table: pd.DataFrame) -> pd.DataFrame | None:
 
     One block of rows per backend (``against``: the permeability the correlations are
     compared with, SPH first), the finest run per bed; Ergun (at each packing's porosity)
-    is a row of each. The resolution-study bed (validation.campaign.BED_STUDY) is left
+    is a row of each. The resolution-study bed (validation.study.instances.BED_STUDY) is left
     out: it is another packing at the sweep's smallest D/dp, drawn in its own figure, and
     would count D/dp = 5.2 twice. None without bed runs.
     """
-    from validation.campaign import BED_STUDY
+    from validation.study.instances import BED_STUDY
     from validation.claims import select_runs
 
     rows = _bed_runs(table)
@@ -437,9 +432,9 @@ def bed_correlation_table(table: pd.DataFrame) -> pd.DataFrame | None:
 
 
 def bed_study_runs(table: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """(SPH, FEM) successful runs of the bed resolution study (validation.campaign.BED_STUDY),
+    """(SPH, FEM) successful runs of the bed resolution study (validation.study.instances.BED_STUDY),
     sorted by resolution; empty frames where there are none."""
-    from validation.campaign import BED_STUDY
+    from validation.study.instances import BED_STUDY
     from validation.claims import select_runs
 
     runs = []

@@ -7,7 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from validation.backends import BACKENDS, Backend, FEMBackend, get_backend, supports, unavailable_reason
+from validation.adapters.fem import FEMBackend
+from validation.backends import BACKENDS, Backend, get_backend, supports, unavailable_reason
 from validation.cases import CASES, CylinderArray, PackedBed, Pipe, PlanePoiseuille, SphereArray, TaylorGreen
 from validation.references import reference_profile, reference_values
 
@@ -110,14 +111,14 @@ def test_fem_packed_bed_from_the_command_line_uses_the_sph_packing():
     # The real `python -m validation run packed-bed --backend fem` on a small bed (D/dp = 3,
     # the packer's smallest) at a coarse mesh (h = 0.4 d_p): one JSON record, on the
     # packing that the SPH backend builds at its default resolution
-    # (validation.bed_runs.bed_packing).
+    # (validation.beds.geometry.bed_packing).
     import json
     import subprocess
     import sys
 
-    from validation.backends import FEM_BED_PACKING_RESOLUTION
-    from validation.bed_runs import bed_packing
-    from validation.correlations import permeability_ergun
+    from validation.adapters.fem import FEM_BED_PACKING_RESOLUTION
+    from validation.beds.geometry import bed_packing
+    from validation.beds.correlations import permeability_ergun
 
     done = subprocess.run([sys.executable, "-m", "validation", "run", "packed-bed", "--backend", "fem",
                            "--param", "diameter_ratio=3", "--resolution", "2.5", "--json"],

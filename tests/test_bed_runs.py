@@ -1,4 +1,4 @@
-"""Unit tests of validation.bed_runs: the Darcy fit, radial binning, the tube superficial
+"""Unit tests of the bed pipeline (validation.beds, validation.adapters.sph_bed): the Darcy fit, radial binning, the tube superficial
 velocity, the bed set-up, and one smoke run of the whole pipeline (plumbing only)."""
 
 import math
@@ -6,7 +6,11 @@ import math
 import numpy as np
 import pytest
 
-from validation import bed_runs
+from validation.adapters import sph_bed as bed_runs
+from validation.beds.correlations import correlation_column
+from validation.beds.darcy import darcy_fit
+from validation.beds.geometry import bed_packing, minimum_periodic_cells
+from validation.beds.profiles import radial_bins
 from validation.cases import PackedBed
 
 
@@ -15,7 +19,7 @@ from validation.cases import PackedBed
 def test_darcy_fit_exact_line_through_origin():
     mu, k = 1e-3, 2.5e-12
     u = np.array([0.25, 0.5, 0.75, 1.0]) * 1e-4
-    fit = bed_runs.darcy_fit(u, mu * u / k, mu)
+    fit = darcy_fit(u, mu * u / k, mu)
     assert fit["slope"] == pytest.approx(mu / k, rel=1e-12)
     assert fit["permeability"] == pytest.approx(k, rel=1e-12)
     assert fit["r2"] == pytest.approx(1.0, abs=1e-12)
@@ -25,7 +29,7 @@ def test_darcy_fit_noisy_data_r2_below_one():
     rng = np.random.default_rng(1)
     u = np.linspace(0.25, 1.0, 6)
     g = 4.0 * u * (1.0 + 0.05 * rng.standard_normal(u.size))
-    fit = bed_runs.darcy_fit(u, g, 1.0)
+    fit = darcy_fit(u, g, 1.0)
     assert 0.8 < fit["r2"] < 1.0
     assert fit["slope"] == pytest.approx(4.0, rel=0.1)
 
@@ -33,14 +37,14 @@ def test_darcy_fit_noisy_data_r2_below_one():
 def test_darcy_fit_offset_line_is_penalised():
     # a line that does not pass through the origin: the fit through 0 is poor
     u = np.linspace(0.25, 1.0, 4)
-    assert bed_runs.darcy_fit(u, 1.0 + 0.1 * u, 1.0)["r2"] < 0.0
+    assert darcy_fit(u, 1.0 + 0.1 * u, 1.0)["r2"] < 0.0
 
 
 def test_darcy_fit_rejects_bad_input():
     with pytest.raises(ValueError):
-        bed_runs.darcy_fit([1.0], [1.0], 1.0)
+        darcy_fit([1.0], [1.0], 1.0)
     with pytest.raises(ValueError):
-        bed_runs.darcy_fit([1.0, np.nan], [1.0, 2.0], 1.0)
+        darcy_fit([1.0, np.nan], [1.0, 2.0], 1.0)
 
 
 # --- radial binning --------------------------------------------------------------------
@@ -59,7 +63,7 @@ def test_radial_bins_synthetic_field():
     diameter = 2e-4
     pts, area = _cross_section(diameter, 400)
     wall = diameter / 2 - np.hypot(pts[:, 0] - diameter / 2, pts[:, 1] - diameter / 2)
-    bins = bed_runs.radial_bins(pts, wall, area, diameter, bin_width=diameter / 20)
+    bins = radial_bins(pts, wall, area, diameter, bin_width=diameter / 20)
     # a field equal to the wall distance averages to the area-weighted centre of each annulus
     edges = np.linspace(0.0, diameter / 2, 11)
     outer, inner = diameter / 2 - edges[:-1], diameter / 2 - edges[1:]
@@ -76,13 +80,13 @@ def test_radial_bins_half_filled_annulus_and_empty_bin():
     diameter = 2e-4
     pts, area = _cross_section(diameter, 300)
     keep = pts[:, 0] < diameter / 2  # half of every annulus
-    bins = bed_runs.radial_bins(pts[keep], np.full(keep.sum(), 3.0), area, diameter, bin_width=diameter / 10)
+    bins = radial_bins(pts[keep], np.full(keep.sum(), 3.0), area, diameter, bin_width=diameter / 10)
     assert bins["fraction"] == pytest.approx(np.full(5, 0.5), abs=0.03)
     assert bins["mean"] == pytest.approx(np.full(5, 3.0))
-    empty = bed_runs.radial_bins(pts[:1], [1.0], area, diameter, bin_width=diameter / 10)
+    empty = radial_bins(pts[:1], [1.0], area, diameter, bin_width=diameter / 10)
     assert np.isnan(empty["mean"]).sum() == 4
     with pytest.raises(ValueError):
-        bed_runs.radial_bins(pts, np.zeros(len(pts)), area, diameter, bin_width=diameter)
+        radial_bins(pts, np.zeros(len(pts)), area, diameter, bin_width=diameter)
 
 
 # --- tube superficial velocity -----------------------------------------------------------
@@ -105,7 +109,7 @@ def test_tube_superficial_velocity_uniform_plug():
 # --- set-up ----------------------------------------------------------------------------
 
 def test_minimum_periodic_cells_exceeds_twice_the_cutoff():
-    cells = bed_runs.minimum_periodic_cells(1.5)
+    cells = minimum_periodic_cells(1.5)
     assert cells * 1.0 > 2 * (3 * 1.5 + 1.5)
 
 
@@ -121,17 +125,17 @@ def test_step_caps_coarse_only():
 
 
 def test_csv_bed_length_must_be_a_multiple_of_the_spacing(tmp_path):
-    from validation.packing import Packing
+    from validation.beds.packing import Packing
 
     path = tmp_path / "bed.csv"
     # one sphere on the axis of a 200 um tube, 130.3 um long (not a multiple of 200/16 um)
     Packing([[0.0, 0.0, 5e-5]], [2e-5], tube_diameter=2e-4, length=1.303e-4).to_csv(path)
     case = PackedBed(diameter_ratio=5.0, sphere_centres_csv=str(path))
     with pytest.raises(ValueError, match="not a multiple"):
-        bed_runs.bed_packing(case, 16)
+        bed_packing(case, 16)
     ok = tmp_path / "ok.csv"
     Packing([[0.0, 0.0, 5e-5]], [2e-5], tube_diameter=2e-4, length=13 * 2e-4 / 16).to_csv(ok)
-    geometry = bed_runs.bed_packing(PackedBed(diameter_ratio=5.0, sphere_centres_csv=str(ok)), 16)
+    geometry = bed_packing(PackedBed(diameter_ratio=5.0, sphere_centres_csv=str(ok)), 16)
     # the solver's tube axis is at x = y = D/2; the packing's at x = y = 0
     assert geometry.spheres[0] == pytest.approx([1e-4, 1e-4, 5e-5, 2e-5])
     assert geometry.length == pytest.approx(13 * geometry.spacing)
@@ -168,7 +172,7 @@ def _bed_table():
     """A campaign table of three synthetic bed records (the fields run_packed_bed returns)."""
     import pandas as pd
 
-    from validation.correlations import WALL_CORRELATIONS, permeability_ergun
+    from validation.beds.correlations import WALL_CORRELATIONS, permeability_ergun
 
     rows = []
     for ratio, eps in ((5.2, 0.43), (10.4, 0.39), (15.1, 0.38)):
@@ -186,7 +190,7 @@ def _bed_table():
                "profile_velocity_wall_distance_dp": [0.1, 0.6], "profile_velocity_ratio": [2.5, 0.3],
                "profile_sph_porosity": [0.8, 0.3], "wall_time_s": 1.0, "iterations": 10}
         for name, f in WALL_CORRELATIONS.items():
-            row["k_" + bed_runs._slug(name)] = f(eps, dp, D)
+            row[correlation_column(name)] = f(eps, dp, D)
         rows.append(row)
     return pd.DataFrame(rows)
 
@@ -212,7 +216,7 @@ def test_bed_correlation_table_has_one_block_per_backend_without_the_study_bed()
     import pandas as pd
 
     from reports import figures
-    from validation.campaign import BED_STUDY
+    from validation.study.instances import BED_STUDY
 
     sph = _bed_table()
     fem = sph.iloc[:1].copy()

@@ -10,16 +10,10 @@ import threading
 import pandas as pd
 import pytest
 
-from validation.campaign import (
-    RunSpec,
-    TierEntry,
-    cache_key,
-    code_version,
-    run_campaign,
-    specs_from_entries,
-    tier_specs,
-)
-from validation.cases import PlanePoiseuille, SphereArray
+from validation.cache import cache_key, code_version
+from validation.campaign import RunSpec, TierEntry, run_campaign, specs_from_entries
+from validation.cases import PackedBed, PlanePoiseuille, SphereArray
+from validation.study.tiers import tier_specs
 
 FAILING_RESOLUTION = 13.0
 
@@ -122,7 +116,7 @@ def test_corrupt_cache_file_is_rerun(fake, tmp_path):
     path.write_text('{"status": "ok", "K":')  # as if written by something non-atomic
     table = _run([spec], fake, tmp_path)
     assert fake.calls == 2 and not table["cached"].iloc[0]
-    assert json.loads(path.read_text())["K"] == pytest.approx(2 + 1 / 16)
+    assert json.loads(path.read_text())["result"]["K"] == pytest.approx(2 + 1 / 16)
 
 
 def test_failed_run_is_a_row_with_its_error_and_is_not_cached(fake, tmp_path):
@@ -182,24 +176,100 @@ def test_code_version_is_package_version_plus_source_hash():
     assert code_version("fem") != code_version("sph")
 
 
-def test_code_version_of_a_backend_changes_with_its_own_sources_only(tmp_path, monkeypatch):
-    from validation import campaign
+def _fake_repository(root):
+    """A tree shaped like this repository: two adapters importing one solver module each."""
+    files = {
+        "validation/__init__.py": "",
+        "validation/cases.py": "import math\n",
+        "validation/adapters/__init__.py": "",
+        "validation/adapters/fem.py": "from validation.cases import Case\n\ndef run():\n    import reference.stokes\n",
+        "validation/adapters/sph.py": "from validation import cases\n\ndef run():\n    from sph import ppe\n",
+        "validation/study/__init__.py": "",
+        "validation/study/claims.py": "from validation.adapters import fem, sph\n",
+        "reference/__init__.py": "",
+        "reference/stokes.py": "import numpy\n",
+        "sph/__init__.py": "",
+        "sph/ppe.py": "from .kernels import w\n",
+        "sph/kernels.py": "w = 1\n",
+    }
+    for name, text in files.items():
+        (root / name).parent.mkdir(parents=True, exist_ok=True)
+        (root / name).write_text(text)
 
-    for name in ("validation/cases.py", "validation/backends.py", "reference/stokes.py", "sph/ppe.py",
-                 "validation/claims.py"):
-        (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
-        (tmp_path / name).write_text("x = 1\n")
-    monkeypatch.setattr(campaign, "_REPO_ROOT", tmp_path)
-    fem, sph = code_version("fem"), code_version("sph")
-    (tmp_path / "sph/ppe.py").write_text("x = 2\n")
-    (tmp_path / "validation/claims.py").write_text("x = 2\n")  # the report's side: no result depends on it
-    assert code_version("fem") == fem and code_version("sph") != sph
-    (tmp_path / "reference/stokes.py").write_text("x = 2\n")
-    assert code_version("fem") != fem
-    (tmp_path / "reference/stokes.py").write_text("x = 1\n")
-    assert code_version("fem") == fem
-    (tmp_path / "validation/backends.py").write_text("x = 2\n")  # the adapters: every backend
-    assert code_version("fem") != fem
+
+def test_code_version_follows_what_the_backend_imports_and_nothing_else(tmp_path):
+    _fake_repository(tmp_path)
+
+    def versions():
+        fem = type("FEM", (), {"__module__": "validation.adapters.fem"})()
+        sph = type("SPH", (), {"__module__": "validation.adapters.sph"})()
+        return code_version(fem, root=tmp_path), code_version(sph, root=tmp_path)
+
+    fem, sph = versions()
+    assert fem != sph
+    (tmp_path / "sph/kernels.py").write_text("w = 2\n")  # imported by sph.ppe, relatively
+    assert versions() == (fem, versions()[1]) and versions()[1] != sph
+    sph = versions()[1]
+    (tmp_path / "validation/study/claims.py").write_text("x = 2\n")  # the report's side: no run imports it
+    assert versions() == (fem, sph)
+    (tmp_path / "reference/stokes.py").write_text("import numpy\nfrom reference import extra\n")
+    assert versions()[0] != fem
+    fem = versions()[0]
+    (tmp_path / "reference/extra.py").write_text("y = 1\n")  # a new module, found by its import
+    assert versions()[0] != fem
+    fem = versions()[0]
+    (tmp_path / "reference/extra.py").write_text("y = 2\n")
+    assert versions()[0] != fem and versions()[1] == sph
+    fem = versions()[0]
+    (tmp_path / "validation/cases.py").write_text("import math\nz = 3\n")  # shared by every backend
+    assert versions()[0] != fem and versions()[1] != sph
+
+
+def test_code_version_includes_the_versions_of_the_libraries_imported(tmp_path, monkeypatch):
+    from validation import cache
+
+    _fake_repository(tmp_path)
+    fem = type("FEM", (), {"__module__": "validation.adapters.fem"})()
+    before = code_version(fem, root=tmp_path)
+    real = cache.distribution_versions
+    monkeypatch.setattr(cache, "distribution_versions",
+                        lambda names: {**real(names), "numpy": "0.0"} if "numpy" in set(names) else real(names))
+    assert code_version(fem, root=tmp_path) != before
+
+
+def test_the_real_adapters_import_their_own_solver_only():
+    from validation.cache import imported_modules
+
+    fem, _ = imported_modules(["validation.adapters.fem"])
+    sph, _ = imported_modules(["validation.adapters.sph"])
+    assert "reference.stokes" in fem and not any(name.split(".")[0] == "sph" for name in fem)
+    assert "sph.solver" in sph and "validation.adapters.fem" not in sph
+    assert not any(name.startswith(("validation.study", "reports")) for name in fem | sph)
+
+
+def test_an_edited_input_file_is_another_run(tmp_path):
+    bed = tmp_path / "bed.csv"
+    bed.write_text("x,y,z,r\n0,0,0,1e-5\n")
+    case = PackedBed(diameter_ratio=5.2, sphere_centres_csv=str(bed))
+    before = cache_key(case, "fem", 3, "v1")
+    assert cache_key(case, "fem", 3, "v1") == before
+    bed.write_text("x,y,z,r\n0,0,1e-6,1e-5\n")
+    assert cache_key(case, "fem", 3, "v1") != before
+
+
+def test_a_cache_file_for_another_identity_or_of_another_shape_is_recomputed(fake, tmp_path):
+    _run(_specs()[:1], fake, tmp_path)
+    (path,) = list(tmp_path.glob("*.json"))
+    stored = json.loads(path.read_text())
+    for bad in ({"wrong_key": 1},
+                {**stored, "identity": {**stored["identity"], "resolution": "99.0"}},
+                {**stored, "result": {**stored["result"], "K": {"not": "a number"}}},
+                {**stored, "result": {**stored["result"], "status": "error"}}):
+        path.write_text(json.dumps(bad))
+        runs = fake.calls
+        table = _run(_specs()[:1], fake, tmp_path)
+        assert fake.calls == runs + 1 and not table["cached"].iloc[0]
+    assert oct(path.stat().st_mode & 0o044) == oct(0o044)  # readable by the group and others
 
 
 def test_tier_entries_expand_to_every_combination_once():
@@ -218,7 +288,7 @@ def test_tiers_build_spec_lists_and_unknown_tier_is_rejected():
 
 
 def test_cache_directory_defaults_to_cache_and_follows_the_environment(monkeypatch, tmp_path, fake):
-    from validation.campaign import CACHE_ENV_VAR, default_cache_dir
+    from validation.cache import CACHE_ENV_VAR, default_cache_dir
 
     monkeypatch.delenv(CACHE_ENV_VAR, raising=False)
     assert str(default_cache_dir()) == "cache"
@@ -233,7 +303,6 @@ def test_cache_directory_defaults_to_cache_and_follows_the_environment(monkeypat
 def test_every_run_of_a_tier_is_one_its_backend_declares(tier):
     # an undeclared pair would only show up as an 'unsupported' row after hours of campaign
     from validation.backends import BACKENDS, supports
-    from validation.campaign import tier_specs
     from validation.cases import case_name
 
     undeclared = [(case_name(s.case), s.backend) for s in tier_specs(tier) if not supports(BACKENDS[s.backend], s.case)]

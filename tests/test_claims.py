@@ -7,8 +7,9 @@ import math
 import pandas as pd
 import pytest
 
-from validation import claims as claims_module
-from validation.claims import Claim, _judge, evaluate_claims, observed_order, select_runs
+from validation.claims import Claim, evaluate_claims, judge, observed_order, select_runs
+from validation.study import claims as claims_module
+from validation.study.instances import SEED_SPHERE
 from validation.cases import SphereArray
 
 
@@ -21,20 +22,20 @@ def _row(case, backend, resolution, status="ok", error=None, **quantities):
 
 
 def test_relative_claim_passes_inside_and_fails_outside_its_tolerance():
-    inside = _judge("c", "s", 1.0009, 1.0, 1e-3, "src")
-    outside = _judge("c", "s", 1.0011, 1.0, 1e-3, "src")
+    inside = judge("c", "s", 1.0009, 1.0, 1e-3, "src")
+    outside = judge("c", "s", 1.0011, 1.0, 1e-3, "src")
     assert inside.passed is True and outside.passed is False
     assert outside.relative_error == pytest.approx(1.1e-3)
     assert "relative error 0.0011" in outside.message()
 
 
 def test_at_least_claim_compares_with_expected_minus_tolerance():
-    assert _judge("o", "s", 0.95, 1.0, 0.1, "src", "at_least").passed is True
-    assert _judge("o", "s", 0.85, 1.0, 0.1, "src", "at_least").passed is False
+    assert judge("o", "s", 0.95, 1.0, 0.1, "src", "at_least").passed is True
+    assert judge("o", "s", 0.85, 1.0, 0.1, "src", "at_least").passed is False
 
 
 def test_claim_without_reference_is_not_evaluated_and_says_so():
-    claim = _judge("c", "s", 1.0, None, 1e-3, "src")
+    claim = judge("c", "s", 1.0, None, 1e-3, "src")
     assert claim.passed is None and claim.verdict() == "not evaluated"
     assert "missing" in claim.message()
 
@@ -54,7 +55,7 @@ def test_select_runs_matches_all_case_parameters():
 def test_fem_sphere_claim_uses_the_finest_successful_run(monkeypatch):
     reference = 2.8419  # K at c = pi/48, REFERENCES.md (Zick & Homsy 1982 table)
     monkeypatch.setattr(claims_module, "reference_values", lambda case: {"K_periodic": reference})
-    seed = claims_module.SEED_SPHERE
+    seed = SEED_SPHERE
     table = pd.DataFrame([
         _row(seed, "fem", 4, K=2.70),
         _row(seed, "fem", 8, K=reference * (1 + 5e-4)),
@@ -67,7 +68,7 @@ def test_fem_sphere_claim_uses_the_finest_successful_run(monkeypatch):
 
 
 def test_missing_runs_make_claims_not_evaluated_with_the_backend_error():
-    seed = claims_module.SEED_SPHERE
+    seed = SEED_SPHERE
     table = pd.DataFrame([_row(seed, "fem", 8, status="error", error="ImportError: no module reference")])
     claim = claims_module.claim_fem_sphere_drag(table)
     assert claim.passed is None and "ImportError: no module reference" in claim.note
@@ -84,8 +85,10 @@ def test_evaluate_claims_survives_an_empty_table_and_a_broken_claim():
 
 
 def test_sph_order_claim_from_three_resolutions(monkeypatch):
-    monkeypatch.setattr(claims_module, "reference_values", lambda case: {"K_periodic": 2.0})
-    seed = claims_module.SEED_SPHERE
+    from validation import claims as machinery
+
+    monkeypatch.setattr(machinery, "reference_values", lambda case: {"K_periodic": 2.0})
+    seed = SEED_SPHERE
     table = pd.DataFrame([_row(seed, "sph", n, K=2.0 + 3.0 / n**1.2) for n in (8, 16, 32)])
     claim = claims_module.claim_sph_sphere_order(table)
     assert claim.passed is True and claim.measured == pytest.approx(1.2)
@@ -114,11 +117,11 @@ def test_zick_homsy_claim_tolerance_is_not_tighter_than_the_table_rounding():
 
 
 def test_require_raises_with_the_measured_values_unless_passed():
-    _judge("c", "s", 1.0, 1.0, 1e-3, "src").require()
+    judge("c", "s", 1.0, 1.0, 1e-3, "src").require()
     with pytest.raises(AssertionError, match="c: FAIL: measured 1.1, reference 1"):
-        _judge("c", "s", 1.1, 1.0, 1e-3, "src").require()
+        judge("c", "s", 1.1, 1.0, 1e-3, "src").require()
     with pytest.raises(AssertionError, match="not evaluated"):
-        _judge("c", "s", None, 1.0, 1e-3, "src").require()
+        judge("c", "s", None, 1.0, 1e-3, "src").require()
 
 
 @pytest.mark.parametrize("follows, expected", [("periodic", True), ("clift", False)])
@@ -144,7 +147,7 @@ def test_sph_against_fem_claim_uses_the_finest_fem_run():
 
 
 def test_bed_sph_against_fem_claim_judges_the_finest_sph_run_and_reports_the_study():
-    from validation.campaign import BED_STUDY, QUICK_BED
+    from validation.study.instances import BED_STUDY, QUICK_BED
 
     k_fem = 2.0e-12
     sph = [_row(BED_STUDY, "sph", n, permeability=k_fem * (1 + 40.0 / n**2)) for n in (24, 32, 40, 48)]
@@ -163,14 +166,14 @@ def test_bed_sph_against_fem_claim_judges_the_finest_sph_run_and_reports_the_stu
 
 
 def test_bed_ergun_claim_averages_the_large_ratios_and_says_how_resolved_they_are():
-    from validation.campaign import paper_beds
+    from validation.study.instances import paper_beds
 
     beds = [b for b in paper_beds() if b.diameter_ratio >= 10.0]
     rows = [_row(b, "sph", 32, permeability=(1.1 + 0.1 * i) * 1e-13, ergun_permeability=1e-13)
             for i, b in enumerate(beds)]
     claim = claims_module.claim_bed_ergun_large_ratio(pd.DataFrame(rows))
     assert claim.measured == pytest.approx(1.25) and claim.passed is False  # 1.1 ... 1.4: mean 25 % above
-    # d_p / h = 32 / (D/dp) with h = L0 (validation.bed_runs.BED_SPH_PARAMETERS)
+    # d_p / h = 32 / (D/dp) with h = L0 (validation.adapters.sph_bed.BED_SPH_PARAMETERS)
     assert "3.1, 2.8, 2.4, 2.1 smoothing lengths" in claim.note
     rows = [_row(b, "sph", 32, permeability=1.1e-13, ergun_permeability=1e-13) for b in beds]
     assert claims_module.claim_bed_ergun_large_ratio(pd.DataFrame(rows)).passed is True
@@ -178,8 +181,8 @@ def test_bed_ergun_claim_averages_the_large_ratios_and_says_how_resolved_they_ar
 
 
 def test_bed_study_uses_one_packing_at_every_resolution():
-    from validation.bed_runs import bed_packing
-    from validation.campaign import BED_STUDY, BED_STUDY_RESOLUTIONS
+    from validation.beds.geometry import bed_packing
+    from validation.study.instances import BED_STUDY, BED_STUDY_RESOLUTIONS
 
     geometries = [bed_packing(BED_STUDY, int(n)) for n in BED_STUDY_RESOLUTIONS]
     for g in geometries[1:]:

@@ -114,7 +114,7 @@ def _echo_tier():
 def test_campaign_command_runs_a_tier_through_the_cache_and_writes_csv(echo, monkeypatch, tmp_path, capsys):
     import pandas as pd
 
-    from validation import campaign
+    from validation.study import tiers as campaign
 
     monkeypatch.setitem(campaign.TIERS, "quick", _echo_tier)
     out = tmp_path / "results.csv"
@@ -132,7 +132,7 @@ def test_campaign_command_on_a_dask_scheduler_address(echo, monkeypatch, tmp_pat
     import pandas as pd
     from dask import distributed
 
-    from validation import campaign
+    from validation.study import tiers as campaign
 
     monkeypatch.setitem(campaign.TIERS, "quick", _echo_tier)
     out = tmp_path / "results.csv"

@@ -1,4 +1,4 @@
-"""Tests of validation.correlations: drag, fluids Darcy limits, wall-corrected permeabilities."""
+"""Tests of validation.drag and validation.beds.correlations: drag, fluids Darcy limits, wall-corrected permeabilities."""
 
 import math
 
@@ -7,7 +7,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from validation import correlations as c
+from validation import drag
+from validation.beds import correlations as c
 
 POROSITY = 0.4
 PARTICLE = 1e-3  # m
@@ -24,27 +25,27 @@ def coefficient(permeability, porosity=POROSITY, particle=PARTICLE):
 
 def test_clift_published_values():
     # REFERENCES.md / fluids: Clift(0.01) = 2404.5618, Clift(1) = 27.156; last digit +-0.5.
-    assert c.clift_drag_coefficient(0.01) == pytest.approx(2404.5618, abs=5e-5)
-    assert c.clift_drag_coefficient(1.0) == pytest.approx(27.156, abs=5e-4)
+    assert drag.clift_drag_coefficient(0.01) == pytest.approx(2404.5618, abs=5e-5)
+    assert drag.clift_drag_coefficient(1.0) == pytest.approx(27.156, abs=5e-4)
 
 
 def test_clift_tends_to_stokes_at_small_re():
     # Below Re = 0.01 Clift is 24/Re + 3/16, so the ratio to Stokes is 1 + Re/128.
     for re in (1e-3, 1e-5):
-        assert c.clift_drag_coefficient(re) / c.stokes_drag_coefficient(re) == pytest.approx(1.0 + re / 128.0, rel=1e-12)
+        assert drag.clift_drag_coefficient(re) / drag.stokes_drag_coefficient(re) == pytest.approx(1.0 + re / 128.0, rel=1e-12)
 
 
 @pytest.mark.parametrize("bad", [0.0, -1.0, math.nan, math.inf])
 def test_drag_rejects_bad_reynolds(bad):
     with pytest.raises(ValueError, match="re must be"):
-        c.stokes_drag_coefficient(bad)
+        drag.stokes_drag_coefficient(bad)
     with pytest.raises(ValueError, match="re must be"):
-        c.clift_drag_coefficient(bad)
+        drag.clift_drag_coefficient(bad)
 
 
 def test_clift_rejects_reynolds_above_range():
     with pytest.raises(ValueError, match="1e6"):
-        c.clift_drag_coefficient(2e6)
+        drag.clift_drag_coefficient(2e6)
 
 
 # --------------------------------------------- published check values (eps 0.4, D/dp 10)

@@ -1,4 +1,4 @@
-"""Tests of validation/packing.py: geometry, exact volumes, CSV, and the physics of the beds."""
+"""Tests of validation/beds/packing.py: geometry, exact volumes, CSV, and the physics of the beds."""
 
 import math
 
@@ -8,8 +8,8 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from scipy import integrate
 
-from validation.packing import Packing, packing_from_csv, radial_porosity_profile, random_packing
-from validation.porosity import mean_porosity_benyahia_oneil, mean_porosity_dixon, mean_porosity_foumeny
+from validation.beds.packing import Packing, packing_from_csv, radial_porosity_profile, random_packing
+from validation.beds.porosity import mean_porosity_benyahia_oneil, mean_porosity_dixon, mean_porosity_foumeny
 
 # ---------------------------------------------------------------- exact geometry
 

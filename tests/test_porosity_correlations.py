@@ -1,4 +1,4 @@
-"""Tests of validation.porosity: mean porosity and radial porosity profiles."""
+"""Tests of validation.beds.porosity: mean porosity and radial porosity profiles."""
 
 import math
 
@@ -8,7 +8,7 @@ import scipy.optimize
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from validation import porosity as p
+from validation.beds import porosity as p
 
 SEED_RATIOS = (5.2, 5.8, 6.6, 7.5, 10.4, 11.6, 13.1, 15.1)  # D/dp studied by the seed
 

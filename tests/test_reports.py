@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 
 from reports import build, figures
-from validation import claims as claims_module
+from validation.study import claims as claims_module
 from validation.cases import PlanePoiseuille, SphereArray
 
 K_SEED = 2.8419  # K at c = pi/48 (REFERENCES.md); only used to make a synthetic table here
@@ -117,9 +117,10 @@ class _SquareBackend:
 
 def test_command_line_runs_the_tier_and_records_the_command(monkeypatch, tmp_path, capsys):
     from validation import backends, campaign
+    from validation.study import tiers
 
     monkeypatch.setitem(backends.BACKENDS, "square", _SquareBackend())
-    monkeypatch.setitem(campaign.TIERS, "quick", lambda: [campaign.TierEntry((SphereArray(),), ("square",), (4, 8, 16))])
+    monkeypatch.setitem(tiers.TIERS, "quick", lambda: [campaign.TierEntry((SphereArray(),), ("square",), (4, 8, 16))])
     out = tmp_path / "out"
     assert build.main(["--out", str(out), "--cache", str(tmp_path / "cache"), "--workers", "1"]) == 0
     assert "html:" in capsys.readouterr().out
@@ -145,9 +146,9 @@ def test_darcy_figure_leaves_out_bed_runs_without_a_darcy_fit():
 
 
 def test_permeability_figure_keeps_a_bed_of_another_length_apart():
-    # the resolution-study bed (validation.campaign.BED_STUDY) has the paper bed's D/dp but
+    # the resolution-study bed (validation.study.instances.BED_STUDY) has the paper bed's D/dp but
     # another length, hence another packing: its finest run must not replace the paper bed's
-    from validation.campaign import BED_STUDY, QUICK_BED
+    from validation.study.instances import BED_STUDY, QUICK_BED
 
     table = pd.DataFrame([
         _row(QUICK_BED, "sph", 32, permeability=1.0e-11, porosity=0.436, ergun_permeability=2.6e-12),
@@ -160,7 +161,7 @@ def test_permeability_figure_keeps_a_bed_of_another_length_apart():
 
 
 def test_bed_resolution_study_is_drawn_and_tabulated_against_the_fem_on_its_packing():
-    from validation.campaign import BED_STUDY, QUICK_BED
+    from validation.study.instances import BED_STUDY, QUICK_BED
 
     k_fem = 2.0e-12
     rows = [_row(BED_STUDY, "sph", n, permeability=k_fem * (1 + 40.0 / n**2)) for n in (24, 32, 48, 64)]

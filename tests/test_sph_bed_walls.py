@@ -1,6 +1,6 @@
 """Wall particles in narrow pores: a packed-bed slice at a resolution that used to diverge.
 
-The bed is the quick tier's, D/dp = 5.2 (validation.campaign.QUICK_BED), at 24 particles
+The bed is the quick tier's, D/dp = 5.2 (validation.study.instances.QUICK_BED), at 24 particles
 across the tube (sphere radius 2.3 L0, kernel support 3 h = 4.5 L0), a slice of
 ``minimum_periodic_cells()`` = 13 spacings, driven at the case's default superficial
 velocity 1e-3 m/s (ten times the tiers' 1e-4 m/s). With the seed's mirror walls
@@ -8,7 +8,7 @@ velocity 1e-3 m/s (ten times the tiers' 1e-4 m/s). With the seed's mirror walls
 diverged at step 21 even at 0.025 x that velocity: the mirrors fill a solid only as deep
 as the pore in front of it is wide, so the summation density of a particle in a pore
 falls to 0.37 rho0 and the projection step multiplies the velocity of such particles by
-~5 instead of projecting it (see the Stability notes of validation/bed_runs.py).
+~5 instead of projecting it (see the Stability notes of docs/2026-12-13-sph-bed-runs.md).
 """
 
 import math
@@ -18,7 +18,8 @@ import pytest
 
 from sph.geometry import signed_distances
 from sph.setups import tube_segment
-from validation.bed_runs import BED_SPH_PARAMETERS, bed_packing
+from validation.adapters.sph_bed import BED_SPH_PARAMETERS
+from validation.beds.geometry import bed_packing
 from validation.cases import PackedBed
 
 N_ACROSS = 24
@@ -77,7 +78,7 @@ def test_bed_at_24_across_runs_at_the_case_velocity(geometry):
     u = sim.superficial_velocity()[2] * 4 / math.pi  # over the tube cross-section
     # measured after 40 steps: rho 0.956 ... 1.040 rho0, max speed 0.71 velocity_scale,
     # deepest particle 0.15 L0 inside a solid, U = 0.87e-3 m/s (1.03e-3 at step 10: the
-    # flow is still rearranging, see the Stability notes of validation/bed_runs.py)
+    # flow is still rearranging, see the Stability notes of docs/2026-12-13-sph-bed-runs.md)
     assert 0.9 * CASE.density < rho.min() and rho.max() < 1.1 * CASE.density, (rho.min(), rho.max())
     assert speed.max() < 1.5 * velocity_scale, speed.max() / velocity_scale
     assert phi.min() > -0.3 * spacing, phi.min() / spacing

@@ -2,13 +2,13 @@
 
 At D/dp = 5.2 the SPH bed permeability is 4.2 / 2.9 / 1.6 / 1.25 times the FEM's on the
 same packing at 24 / 32 / 48 / 64 particles across the tube (d_p = 4.6-12.3 smoothing
-lengths; validation/bed_runs.py, "Resolution"). The same scheme
-(validation.bed_runs.BED_SPH_PARAMETERS) in the array at c = 0.45, with spheres of the same
+lengths; docs/2026-12-13-sph-bed-runs.md, "Resolution"). The same scheme
+(validation.adapters.sph_bed.BED_SPH_PARAMETERS) in the array at c = 0.45, with spheres of the same
 few smoothing lengths, loses a like share of its drag and recovers it as the spheres span
 more of them (benchmarks/sph_dense_array.py): the bed's deficit is the resolution of its
 pores, not a defect of the bed runs.
 If the scheme's low-resolution drag improves, the first bound below fails, and the bed
-notes in validation/bed_runs.py must be revisited with it.
+notes in docs/2026-12-13-sph-bed-runs.md must be revisited with it.
 """
 
 import math
@@ -18,7 +18,7 @@ import pytest
 
 from reference.analytic import sphere_array_drag_zick_homsy
 from sph.setups import sphere_in_periodic_cell
-from validation.bed_runs import BED_SPH_PARAMETERS
+from validation.adapters.sph_bed import BED_SPH_PARAMETERS
 
 SOLID_FRACTION = 0.45
 CELL = 40e-6

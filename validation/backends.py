@@ -6,30 +6,22 @@ in the campaign table, not an exception discovered at run time. ``resolution`` i
 number per case family whose meaning each backend documents (larger is finer for
 both backends here), so a convergence study can sweep it.
 
-The adapters import their solver packages (``sph``, ``reference``) lazily, inside
-``run``: the harness, the command line and the report then work, and say what is
-missing, while a solver package is absent or broken.
+The adapters (``validation.adapters``, one module per backend) import their solver
+packages (``sph``, ``reference``) lazily, inside ``run``: the harness, the command line
+and the report then work, and say what is missing, while a solver package is absent or
+broken. This module knows no case and no solver.
 """
 
 from __future__ import annotations
 
-import importlib
-import math
-import time
 from typing import Any, Protocol, runtime_checkable
 
-import numpy as np
-
-from validation.cases import (Case, CylinderArray, PackedBed, Pipe, PlanePoiseuille, RectangularDuct, SphereArray,
-                              TaylorGreen)
+from validation.cases import Case
 
 __all__ = [
     "BACKENDS",
     "Backend",
-    "FEMBackend",
-    "fem_bed_packing",
-    "fem_packed_bed",
-    "SPHBackend",
+    "builtin_backends",
     "get_backend",
     "supports",
     "unavailable_reason",
@@ -69,318 +61,17 @@ def unavailable_reason(backend: Backend) -> str | None:
     return check() if callable(check) else None
 
 
-def _missing_modules(*modules: str) -> str | None:
-    for module in modules:
-        try:
-            importlib.import_module(module)
-        except Exception as error:  # a broken package is as unusable as a missing one
-            return f"cannot import {module}: {type(error).__name__}: {error}"
-    return None
+def builtin_backends() -> dict[str, Backend]:
+    """The backends of this suite, by name: the adapters of ``validation.adapters``."""
+    from validation.adapters.fem import FEMBackend
+    from validation.adapters.sph import SPHBackend
+
+    return {backend.name: backend for backend in (SPHBackend(), FEMBackend())}
 
 
-class SPHBackend:
-    """Adapter of the ISPH solver of ``sph/`` (the runs are in :mod:`validation.sph_runs`).
-
-    Resolution: particles across the characteristic length of the case (cell side,
-    channel height, pipe diameter, Taylor-Green box side). The seed's resolution is
-    L0 = 6.25 um in a 200 um cell, i.e. 32 particles across the cell (Navvab Kashani et
-    al., Table 1); channels default to the same 32 across.
-    """
-
-    name = "sph"
-    cases: frozenset[type] = frozenset({SphereArray, CylinderArray, PlanePoiseuille, Pipe, TaylorGreen, PackedBed})
-
-    _DEFAULT_RESOLUTION: dict[type, float] = {
-        SphereArray: 32.0,
-        CylinderArray: 40.0,
-        PlanePoiseuille: 32.0,
-        Pipe: 16.0,
-        TaylorGreen: 50.0,
-        # Particles across the bed diameter D = 200 um: the seed's L0 = 6.25 um (Table 2).
-        PackedBed: 32.0,
-    }
-
-    def default_resolution(self, case: Case) -> float:
-        return self._DEFAULT_RESOLUTION[type(case)]
-
-    def unavailable_reason(self) -> str | None:
-        return _missing_modules("sph", "sph.setups")
-
-    def run(self, case: Case, resolution: float) -> dict[str, Any]:
-        if not supports(self, case):
-            raise ValueError(f"the sph backend does not run case {case.cli_name!r}")
-        if not resolution >= 4:
-            raise ValueError(f"resolution must be >= 4 particles across, got {resolution!r}")
-        from validation import sph_runs  # lazily: see the module docstring
-
-        return sph_runs.run(case, resolution)
-
-
-class FEMBackend:
-    """Adapter of the scikit-fem Taylor-Hood Stokes solver of ``reference`` (``reference.solve_*``).
-
-    Resolution: elements across the length scale that ``reference`` divides its mesh
-    size by: the cell side (sphere and cylinder arrays), the channel height, the
-    smaller half-side of a duct, the pipe radius; mesh_size = 1 / resolution.
-
-    Packed bed: resolution = elements per mean particle diameter d_p, mesh_size = d_p /
-    resolution (the largest element edge; see :func:`_fem_packed_bed` for the packing).
-
-    Stokes flow only. For the periodic arrays the flow is linear in the driving, so
-    the solve is made at a unit body force density and the velocity and forces are
-    scaled to the case's superficial velocity (from its Reynolds number): K and
-    F/(mu U) do not depend on Re here. The plane-Poiseuille case is steady only: a
-    case whose start-up transient has not decayed below
-    :data:`STEADY_TRANSIENT_TOLERANCE` of the steady velocity is refused.
-    """
-
-    name = "fem"
-    cases: frozenset[type] = frozenset({SphereArray, CylinderArray, PlanePoiseuille, RectangularDuct, Pipe, PackedBed})
-
-    # "Converged to about 0.1 %", measured on this machine (2 cores) with reference at
-    # commits 576e6aa and 5cabde2 (same numbers): the c = pi/48 sphere cell at 20 gives K = 2.84355, 0.06 % above
-    # the Zick & Homsy interpolation 2.84182 (16: 0.11 %), in 37 s; the cylinder array at
-    # 32 is within 0.02 % of Sangani & Acrivos (c = 0.05 ... 0.2); P2 velocity is exact
-    # for the plane channel; duct and pipe flow rates are within 1.1e-4 at 4.
-    _DEFAULT_RESOLUTION: dict[type, float] = {
-        SphereArray: 20.0,
-        CylinderArray: 32.0,
-        PlanePoiseuille: 8.0,
-        RectangularDuct: 4.0,
-        Pipe: 4.0,
-        # 5 elements per d_p (h = 0.2 d_p, contacts to 0.05 d_p): at D/dp = 5.2 78k elements,
-        # 115 s and 3.4 GB here, k = 1.848e-12 m^2 (measured 2026-12-13); k against the
-        # mesh size and the shrink: reference.bed.
-        PackedBed: 5.0,
-    }
-
-    def default_resolution(self, case: Case) -> float:
-        return self._DEFAULT_RESOLUTION[type(case)]
-
-    def unavailable_reason(self) -> str | None:
-        return _missing_modules("reference")
-
-    def run(self, case: Case, resolution: float) -> dict[str, Any]:
-        if not supports(self, case):
-            raise ValueError(f"the fem backend does not run case {case.cli_name!r}")
-        if not resolution >= 1:
-            raise ValueError(f"resolution must be >= 1 (mesh size <= the length scale), got {resolution!r}")
-        import reference as fem  # lazily: see the module docstring
-
-        start = time.perf_counter()
-        # mesh_size = 1 / resolution of each case's length scale (d_p for the packed bed)
-        record = _FEM_RUNNERS[type(case)](fem, case, 1.0 / resolution)
-        record.setdefault("wall_time_s", time.perf_counter() - start)
-        return record
-
-
-# Start-up Poiseuille: the slowest mode decays as exp(-pi^2 nu t / H^2) from 32/pi^3 of
-# the steady centreline velocity (Morris, Fox & Zhu 1997, eq. 21, first term).
-STEADY_TRANSIENT_TOLERANCE = 1e-4
-
-
-def _solver_record(result: Any) -> dict[str, Any]:
-    return {"iterations": int(result.iterations), "residual": float(result.residual),
-            "n_dofs": int(result.n_dofs), "n_elements": int(result.n_elements),
-            "mesh_size": float(result.mesh_size), "wall_time_s": float(result.wall_time_s)}
-
-
-def _fem_sphere_array(fem: Any, case: SphereArray, mesh_size: float) -> dict[str, Any]:
-    result = fem.solve_sphere_array(case.solid_fraction, mesh_size, viscosity=case.viscosity,
-                                    body_force_density=1.0, cell_length=case.cell_length)
-    # Stokes flow is linear in the body force: scale to the case's superficial velocity.
-    scale = case.superficial_velocity / result.superficial_velocity
-    return {
-        "K": float(result.K),
-        "superficial_velocity": case.superficial_velocity,
-        "pressure_gradient": float(result.body_force_density * scale),
-        "drag_pressure": float(result.drag_pressure * scale),
-        "drag_viscous": float(result.drag_viscous * scale),
-        "drag_total_traction": float(result.drag_total_traction * scale),
-        # C_d = 2 F / (rho U^2 pi a^2) with F = 6 pi mu a U K: 24 K / Re (see validation.references).
-        "drag_coefficient": 24.0 * float(result.K) / case.re,
-        "permeability": float(result.permeability),
-        **_solver_record(result),
-    }
-
-
-def _fem_cylinder_array(fem: Any, case: CylinderArray, mesh_size: float) -> dict[str, Any]:
-    result = fem.solve_cylinder_array(case.solid_fraction, mesh_size, viscosity=case.viscosity,
-                                      body_force_density=1.0, cell_length=case.cell_length)
-    scale = case.superficial_velocity / result.superficial_velocity
-    return {
-        "F_over_mu_U": float(result.F_over_mu_U),
-        "superficial_velocity": case.superficial_velocity,
-        "pressure_gradient": float(result.body_force_density * scale),
-        "drag_pressure": float(result.drag_pressure * scale),
-        "drag_viscous": float(result.drag_viscous * scale),
-        "permeability": float(result.permeability),
-        **_solver_record(result),
-    }
-
-
-def _channel_profile(result: Any, across: int, other: int | None, half_band: float) -> dict[str, list[float]]:
-    """Axial velocity at the velocity DOFs near a mid-plane, sorted by the cross-stream position.
-
-    ``across``: the coordinate index of the profile; ``other``: the coordinate that must
-    lie within ``half_band`` of 0 (None in 2D). The flow is fully developed, so DOFs at
-    every axial position sample the same profile.
-    """
-    basis = result.solution.velocity_basis
-    axial = basis.split_indices()[0]
-    position = basis.doflocs[:, axial]
-    keep = np.ones(position.shape[1], dtype=bool) if other is None else np.abs(position[other]) <= half_band
-    order = np.argsort(position[across, keep])
-    return {"profile_position": position[across, keep][order].tolist(),
-            "profile_velocity": result.solution.velocity[axial][keep][order].tolist()}
-
-
-def _channel_record(result: Any) -> dict[str, Any]:
-    return {
-        "flow_rate": float(result.flow_rate),
-        "max_velocity": float(result.max_velocity),
-        "flow_rate_error": float(result.flow_rate_error),
-        # max |u_h - u| over the velocity DOFs / max u (reference.cases.ChannelResult).
-        "velocity_error": float(result.velocity_error),
-        **_solver_record(result),
-    }
-
-
-def _fem_plane_poiseuille(fem: Any, case: PlanePoiseuille, mesh_size: float) -> dict[str, Any]:
-    transient = 32.0 / math.pi**3 * math.exp(-math.pi**2 * case.kinematic_viscosity * case.time
-                                             / case.channel_height**2)
-    if transient > STEADY_TRANSIENT_TOLERANCE:
-        raise ValueError(
-            f"the fem backend solves steady flow; at time = {case.time:g} s the start-up transient is "
-            f"{transient:.2g} of the steady velocity (> {STEADY_TRANSIENT_TOLERANCE:g}): use a later time")
-    result = fem.solve_plane_channel(case.channel_height, mesh_size, viscosity=case.viscosity,
-                                     body_force_density=case.density * case.body_force)
-    # Positions from the lower wall, as reference_profile expects.
-    return {**_channel_record(result), **_channel_profile(result, across=1, other=None, half_band=0.0)}
-
-
-def _fem_duct(fem: Any, case: RectangularDuct, mesh_size: float) -> dict[str, Any]:
-    # reference.cases.solve_duct: -a < y < a, -b < z < b, mesh size over min(a, b).
-    a, b = case.width / 2.0, case.height / 2.0
-    result = fem.solve_duct(a, b, mesh_size, viscosity=case.viscosity, body_force_density=case.pressure_gradient)
-    # Profile across the width (y) near mid-height: DOFs with |z| <= 5 % of b.
-    return {**_channel_record(result), **_channel_profile(result, across=1, other=2, half_band=0.05 * b)}
-
-
-def _fem_pipe(fem: Any, case: Pipe, mesh_size: float) -> dict[str, Any]:
-    radius = case.diameter / 2.0
-    result = fem.solve_pipe(radius, mesh_size, viscosity=case.viscosity, body_force_density=case.pressure_gradient)
-    return {**_channel_record(result), **_channel_profile(result, across=1, other=2, half_band=0.05 * radius)}
-
-
-#: The FEM bed is meshed on the packing that the SPH backend uses at this resolution
-#: (particles across D): SPH's default for the packed bed, so that both backends see the
-#: same spheres in the same periodic slice (validation.bed_runs.bed_packing rounds the
-#: slice to a multiple of the SPH spacing D / n: at D/dp = 5.2, 14 spacings = 2.27 dp
-#: against the case's 2.2 dp; at SPH's coarse n = 16, 13 spacings = 4.23 dp, a different
-#: packing, which fem_packed_bed(case, resolution, packing_resolution=16) reproduces).
-FEM_BED_PACKING_RESOLUTION = SPHBackend._DEFAULT_RESOLUTION[PackedBed]
-
-#: Relative shrink of the spheres for the FEM mesh (contacts become gaps of ~1 % d_p;
-#: reference.meshes.shrink_spheres); its effect on k is measured in reference.bed.
-FEM_BED_SHRINK = 0.01
-
-#: Near-contacts are refined down to mesh_size / FEM_BED_CONTACT_REFINEMENT
-#: (reference.meshes._refine_bed_contacts): tied to the mesh size, so that a sweep of the
-#: resolution refines the gaps too (reference.bed: k against the mesh size).
-FEM_BED_CONTACT_REFINEMENT = 4.0
-
-
-def fem_bed_packing(case: PackedBed, packing_resolution: float = FEM_BED_PACKING_RESOLUTION) -> tuple[Any, str]:
-    """The packing the FEM bed is meshed on, and a note saying which.
-
-    A CSV bed is used as it is (its own length: FEM has no particle spacing to round to);
-    a generated bed is :func:`validation.bed_runs.bed_packing` at ``packing_resolution``
-    SPH particles across D, i.e. the same packing and slice length as that SPH run.
-    """
-    from validation.bed_runs import bed_packing
-    from validation.packing import packing_from_csv
-
-    if case.sphere_centres_csv:
-        packing = packing_from_csv(case.sphere_centres_csv)
-        if not math.isclose(packing.tube_diameter, case.bed_diameter, rel_tol=1e-9):
-            raise ValueError(f"sphere_centres_csv tube diameter {packing.tube_diameter:g} m differs from "
-                             f"bed_diameter = {case.bed_diameter:g} m")
-        return packing, f"CSV bed, length {packing.length / packing.mean_particle_diameter:.3g} dp"
-    geometry = bed_packing(case, int(round(packing_resolution)))
-    return geometry.packing, f"the SPH packing at {packing_resolution:g} across D: {geometry.length_note}"
-
-
-def fem_packed_bed(case: PackedBed, mesh_size: float, packing_resolution: float = FEM_BED_PACKING_RESOLUTION,
-                   shrink: float = FEM_BED_SHRINK, fem: Any = None) -> dict[str, Any]:
-    """FEM permeability of the case's bed (``reference.solve_packed_tube``) and its record.
-
-    ``mesh_size``: largest element edge over the mean particle diameter d_p (near-contacts
-    down to mesh_size / FEM_BED_CONTACT_REFINEMENT). Stokes flow
-    is linear, so one solve at unit body force gives k = mu U / (dP/L); there is no
-    Darcy fit and hence no ``darcy_r2``. ``porosity`` and ``ergun_permeability`` (and
-    the wall correlations) are those of the unshrunk packing, as in the SPH record;
-    ``fem_porosity`` is the fluid fraction of the mesh and ``shrunk_porosity`` the exact
-    porosity of the shrunk spheres. ``pressure_gradient`` = mu U / k at the case's U.
-
-    Against SPH (measured 2026-12-13, D/dp = 5.2): on the quick tier's SPH packing
-    (``packing_resolution=16``: 98 spheres, 4.23 dp, porosity 0.428, Ergun 2.37e-12
-    m^2) FEM gives k = 1.78e-12 m^2 (h = 0.22 d_p, no contact refinement, 1 % shrink;
-    45 s), 0.75 x Ergun, about 0.67 x once the ~11 % shrink effect of reference.bed is
-    removed; SPH at 16 across D gave 2.48-2.55e-11 m^2 on the same packing
-    (validation.bed_runs), 14 x the FEM value.
-    """
-    from validation.bed_runs import _correlations
-
-    if fem is None:
-        import reference as fem
-    packing, note = fem_bed_packing(case, packing_resolution)
-    dp = packing.mean_particle_diameter
-    porosity = packing.porosity()
-    result = fem.solve_packed_tube(0.5 * packing.tube_diameter, packing.length, packing.centres, packing.radii,
-                                   mesh_size, shrink=shrink, viscosity=case.viscosity, body_force_density=1.0,
-                                   contact_size=mesh_size / FEM_BED_CONTACT_REFINEMENT)
-    k = float(result.permeability)
-    return {
-        "porosity": float(porosity),
-        "permeability": k,
-        "pressure_gradient": case.viscosity * case.superficial_velocity / k,
-        "superficial_velocity": case.superficial_velocity,
-        **_correlations(porosity, dp, packing.tube_diameter),
-        "fem_porosity": float(result.porosity_mesh),
-        "shrunk_porosity": float(result.porosity_exact),
-        "shrink": float(shrink),
-        "contact_size": float(mesh_size / FEM_BED_CONTACT_REFINEMENT),
-        "drag_total_traction_over_force_balance": float(result.drag_total_traction / result.drag_body_force),
-        "tube_wall_drag_fraction": float(result.drag_tube_wall / result.drag_total_traction),
-        "n_straightened": int(result.n_straightened),
-        "particle_diameter": float(dp),
-        "diameter_ratio_packing": float(packing.d_ratio),
-        "n_spheres": int(packing.n_spheres),
-        "bed_length": float(packing.length),
-        "bed_length_dp": float(packing.length / dp),
-        "bed_length_note": note,
-        "packing_resolution": float(packing_resolution),
-        "mesh_time_s": float(result.mesh_time_s),
-        **_solver_record(result),
-    }
-
-
-def _fem_packed_bed(fem: Any, case: PackedBed, mesh_size: float) -> dict[str, Any]:
-    return fem_packed_bed(case, mesh_size, fem=fem)
-
-
-_FEM_RUNNERS = {
-    SphereArray: _fem_sphere_array,
-    CylinderArray: _fem_cylinder_array,
-    PlanePoiseuille: _fem_plane_poiseuille,
-    RectangularDuct: _fem_duct,
-    Pipe: _fem_pipe,
-    PackedBed: _fem_packed_bed,
-}
-
-
-BACKENDS: dict[str, Backend] = {"sph": SPHBackend(), "fem": FEMBackend()}
+#: The registry the campaign, the CLI and the report look backends up in; add to it to
+#: register a backend of your own (README, "Adding a backend").
+BACKENDS: dict[str, Backend] = builtin_backends()
 
 
 def get_backend(name: str) -> Backend:

@@ -207,6 +207,14 @@ class Case:
         """The parameters as a plain dict (JSON-serialisable)."""
         return dataclasses.asdict(self)
 
+    def input_files(self) -> dict[str, str]:
+        """Files the case reads, by parameter name (none by default).
+
+        Their content is part of a run's identity (:func:`validation.cache.run_identity`):
+        an edited file is another run, whatever its path.
+        """
+        return {}
+
     @property
     def kinematic_viscosity(self) -> float:
         """nu = mu / rho [m^2 s^-1]."""
@@ -444,7 +452,7 @@ class PackedBed(Case):
     The seed's cells (Table 2): a slice of the bed 2.2 particle diameters long, periodic
     along the flow axis, D/d_p in 5.2 ... 15.1. Quantities of interest: permeability
     k = mu U L / dP (Darcy, seed eq. 1), mean porosity, and the pressure gradient.
-    ``packing_seed`` selects the random packing (``validation.packing``);
+    ``packing_seed`` selects the random packing (``validation.beds.packing``);
     ``sphere_centres_csv`` names a CSV of measured sphere centres (x, y, z in m, e.g.
     from X-ray tomography) to use instead, empty for a generated packing.
     """
@@ -487,6 +495,9 @@ class PackedBed(Case):
     def particle_diameter(self) -> float:
         """d_p = D / (D/d_p) [m]."""
         return self.bed_diameter / self.diameter_ratio
+
+    def input_files(self) -> dict[str, str]:
+        return {"sphere_centres_csv": self.sphere_centres_csv} if self.sphere_centres_csv else {}
 
     def _check(self) -> None:
         # Caught when the case is made, not deep inside a run on some worker.

@@ -139,7 +139,8 @@ def _references(case: Any) -> dict[str, Any]:
 
 
 def _campaign(args: argparse.Namespace) -> int:
-    from validation.campaign import campaign_executor, run_campaign, tier_specs
+    from validation.campaign import campaign_executor, run_campaign
+    from validation.study.tiers import tier_specs
 
     try:
         specs = tier_specs(args.tier)

@@ -22,10 +22,10 @@ def tier(request):
 
 @pytest.fixture(scope="session")
 def campaign_table(tier):
-    from validation.campaign import run_campaign, tier_specs
+    from validation.campaign import campaign_executor, run_campaign
+    from validation.study.tiers import tier_specs
 
     workers = int(os.environ.get("MPBED_WORKERS", "0")) or None
-    from validation.campaign import campaign_executor
 
     with campaign_executor(max_workers=workers) as executor:
         return run_campaign(tier_specs(tier), executor=executor, progress=False)
@@ -33,7 +33,7 @@ def campaign_table(tier):
 
 def pytest_generate_tests(metafunc):
     if "claim" in metafunc.fixturenames:
-        from validation.claims import claims_for_tier
+        from validation.study.claims import claims_for_tier
 
         claims = claims_for_tier(metafunc.config.getoption("--tier"))
         metafunc.parametrize("claim", claims, ids=[c.__name__.removeprefix("claim_") for c in claims])

@@ -3,13 +3,13 @@
 :func:`reference_values` gathers, for one case, the numbers a backend's quantities of
 interest are compared with; :func:`reference_profile` gives the analytic velocity
 profile of a channel case. The formulas live in ``reference.analytic`` (analytic
-flows, periodic-array tables) and ``validation.correlations`` / ``validation.porosity``
+flows, periodic-array tables) and ``validation.drag``, ``validation.beds.correlations`` and ``validation.beds.porosity``
 (drag and packed-bed correlations), imported lazily so that a missing module leaves
 a note (key ``missing``) instead of an error. The only arithmetic here is unit
 bookkeeping and integrals of analytic profiles.
 
 For a sphere in a periodic cell two kinds of reference are given and named apart,
-because they answer different questions (see shared/REFERENCES.md): the periodic-array
+because they answer different questions (``docs/reference-facts.md``): the periodic-array
 drag ``K_periodic`` (Zick & Homsy 1982 table; the right reference for the seed's
 cell) and the isolated-sphere Clift correlation that the seed compared with
 (``drag_coefficient_clift``, ``K_clift``: the dilute limit).
@@ -121,11 +121,11 @@ def _taylor_green(case: TaylorGreen) -> dict[str, Any]:
 
 
 def _sphere_array(case: SphereArray) -> dict[str, Any]:
-    from validation import correlations
+    from validation import drag
 
     values: dict[str, Any] = {
-        "drag_coefficient_clift": correlations.clift_drag_coefficient(case.re),
-        "drag_coefficient_stokes": correlations.stokes_drag_coefficient(case.re),
+        "drag_coefficient_clift": drag.clift_drag_coefficient(case.re),
+        "drag_coefficient_stokes": drag.stokes_drag_coefficient(case.re),
     }
     # The isolated sphere at the same Re, as a drag factor: K = C_d Re / 24.
     values["K_clift"] = values["drag_coefficient_clift"] * case.re / 24.0
@@ -153,7 +153,7 @@ def _cylinder_array(case: CylinderArray) -> dict[str, Any]:
 
 
 def _packed_bed(case: PackedBed) -> dict[str, Any]:
-    from validation import correlations, porosity
+    from validation.beds import correlations, porosity
 
     # Correlations need a mean porosity; with no packing at hand, that of Foumeny et al.
     # (1993; seed eq. 7) for this D/d_p. A backend reports the porosity of its own packing.

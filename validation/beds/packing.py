@@ -58,7 +58,7 @@ import numpy as np
 import pandas as pd
 from scipy.spatial import cKDTree
 
-from validation.porosity import mean_porosity_foumeny
+from validation.beds.porosity import mean_porosity_foumeny
 
 __all__ = [
     "Packing",

@@ -1,4 +1,4 @@
-"""How each case runs on the ISPH solver of ``sph/``: case -> simulation -> quantities of interest.
+"""The ``sph`` backend: each case on the ISPH solver of ``sph/``, case -> simulation -> quantities.
 
 Resolution is the number of particles across the case's length scale: the cell side
 (sphere and cylinder arrays), the channel height, the pipe diameter, the side of the
@@ -14,18 +14,20 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
-from validation.cases import Case, CylinderArray, Pipe, PlanePoiseuille, SphereArray, TaylorGreen
-
-#: Relative change of the superficial velocity over a window below which a run is steady.
-STEADY_TOLERANCE = 1e-3
+from validation.adapters.availability import missing_modules
+from validation.adapters.sph_bed import STEADY_TOLERANCE, run_packed_bed
+from validation.beds.geometry import SEED_PACKING_RESOLUTION
+from validation.cases import Case, CylinderArray, PackedBed, Pipe, PlanePoiseuille, SphereArray, TaylorGreen
 
 
 def _sph():
-    import sph.setups  # lazily, as the other adapters: see validation.backends
+    # lazily, so that the harness and the CLI work while sph/ is broken (validation.backends)
+    import sph.setups
 
     return sph
 
@@ -214,21 +216,39 @@ def run_taylor_green(case: TaylorGreen, resolution: float) -> dict[str, Any]:
     }
 
 
-RUNNERS = {
-    SphereArray: run_sphere_array,
-    CylinderArray: run_cylinder_array,
-    PlanePoiseuille: run_plane_poiseuille,
-    Pipe: run_pipe,
-    TaylorGreen: run_taylor_green,
+#: The runner and the default resolution (particles across the length scale) of each case
+#: this backend runs: the one table the backend's ``cases`` come from.
+RUNNERS: dict[type, tuple[Callable[[Any, float], dict[str, Any]], float]] = {
+    SphereArray: (run_sphere_array, 32.0),  # the seed's L0 = 6.25 um in a 200 um cell (Table 1)
+    CylinderArray: (run_cylinder_array, 40.0),
+    PlanePoiseuille: (run_plane_poiseuille, 32.0),
+    Pipe: (run_pipe, 16.0),
+    TaylorGreen: (run_taylor_green, 50.0),
+    PackedBed: (run_packed_bed, SEED_PACKING_RESOLUTION),
 }
 
-# The micro-packed bed has its own module (packing, Darcy fit, radial profiles).
-from validation.bed_runs import run_packed_bed  # noqa: E402
-from validation.cases import PackedBed  # noqa: E402
 
-RUNNERS[PackedBed] = run_packed_bed
+class SPHBackend:
+    """Adapter of the ISPH solver of ``sph/``.
 
+    Resolution: particles across the characteristic length of the case (cell side,
+    channel height, pipe diameter, Taylor-Green box side, bed diameter). The seed's
+    resolution is L0 = 6.25 um in a 200 um cell, i.e. 32 particles across the cell
+    (Navvab Kashani et al., Table 1); channels default to the same 32 across.
+    """
 
-def run(case: Case, resolution: float) -> dict[str, Any]:
-    """Run ``case`` on the ISPH solver at ``resolution`` particles across its length scale."""
-    return RUNNERS[type(case)](case, resolution)
+    name = "sph"
+    cases: frozenset[type] = frozenset(RUNNERS)
+
+    def default_resolution(self, case: Case) -> float:
+        return RUNNERS[type(case)][1]
+
+    def unavailable_reason(self) -> str | None:
+        return missing_modules("sph", "sph.setups")
+
+    def run(self, case: Case, resolution: float) -> dict[str, Any]:
+        if type(case) not in RUNNERS:
+            raise ValueError(f"the sph backend does not run case {case.cli_name!r}")
+        if not resolution >= 4:
+            raise ValueError(f"resolution must be >= 4 particles across, got {resolution!r}")
+        return RUNNERS[type(case)][0](case, resolution)

@@ -1,15 +1,12 @@
-r"""Drag and packed-bed permeability correlations, in SI units.
+r"""Packed-bed permeability correlations, in SI units.
 
-Two families:
-
-* Drag on an isolated sphere: Stokes' law and the Clift, Grace & Weber (1978)
-  correlation (through :func:`fluids.drag.Clift`).
-* Permeability :math:`k` of a packed bed of spheres, defined by Darcy's law
-  :math:`\Delta P / L = \mu u / k` with :math:`u` the superficial velocity.
-  Every correlation that :mod:`fluids.packed_bed` has is used through fluids
-  (:func:`permeability_fluids`), never re-implemented.  The wall-corrected
-  correlations compared by the seed paper (Navvab Kashani et al., eqs 3-10)
-  that fluids lacks are written here, one function each.
+The permeability :math:`k` of a packed bed of spheres, defined by Darcy's law
+:math:`\Delta P / L = \mu u / k` with :math:`u` the superficial velocity
+(the drag on an isolated sphere is in :mod:`validation.drag`).
+Every correlation that :mod:`fluids.packed_bed` has is used through fluids
+(:func:`permeability_fluids`), never re-implemented.  The wall-corrected
+correlations compared by the seed paper (Navvab Kashani et al., eqs 3-10)
+that fluids lacks are written here, one function each.
 
 All the wall-corrected correlations are, in the Darcy (creeping-flow) limit,
 of the Carman-Kozeny-Ergun form
@@ -48,12 +45,9 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 
-import fluids.drag
 import fluids.packed_bed
 
 __all__ = [
-    "stokes_drag_coefficient",
-    "clift_drag_coefficient",
     "wall_factor_mehta_hawley",
     "permeability_from_viscous_coefficient",
     "viscous_coefficient",
@@ -73,6 +67,8 @@ __all__ = [
     "FLUIDS_DARCY_METHODS",
     "WALL_CORRELATIONS",
     "all_permeabilities",
+    "bed_correlations",
+    "correlation_column",
 ]
 
 
@@ -109,51 +105,6 @@ def _bed(porosity: float, particle_diameter: float, tube_diameter: float):
     tube_diameter = _require_positive("tube_diameter", tube_diameter)
     d_ratio = _require_diameter_ratio(tube_diameter / particle_diameter)
     return porosity, particle_diameter, d_ratio
-
-
-# ------------------------------------------------------------------------ drag
-
-
-def stokes_drag_coefficient(re: float) -> float:
-    r"""Drag coefficient of a sphere in creeping flow, Stokes' law.
-
-    .. math::
-        C_D = \frac{24}{Re}, \qquad Re = \frac{\rho U d}{\mu}
-
-    Equivalent to :math:`F = 3 \pi \mu d U` with
-    :math:`C_D = F / (\tfrac12 \rho U^2 \tfrac{\pi}{4} d^2)`.
-    Source: G. G. Stokes (1851), Trans. Camb. Phil. Soc. 9, 8-106.
-    Valid for :math:`Re \ll 1` (the first inertial correction, Oseen's,
-    is :math:`1 + 3 Re / 16`).
-
-    >>> stokes_drag_coefficient(0.01)
-    2400.0
-    """
-    re = _require_positive("re", re)
-    return 24.0 / re
-
-
-def clift_drag_coefficient(re: float) -> float:
-    r"""Drag coefficient of an isolated smooth sphere, Clift, Grace & Weber.
-
-    Evaluated by :func:`fluids.drag.Clift`; for :math:`0.01 < Re \le 20`
-
-    .. math::
-        C_D = \frac{24}{Re}\left(1 + 0.1315\, Re^{0.82 - 0.05 \log_{10} Re}\right),
-
-    and :math:`C_D = 24/Re + 3/16` below :math:`Re = 0.01`.
-    Source: R. Clift, J. R. Grace, M. E. Weber (1978), *Bubbles, Drops, and
-    Particles*, Academic Press, Table 5.2.  Valid for :math:`Re \le 10^6`.
-    The piecewise fit jumps slightly at :math:`Re = 0.01` (2400.19 below,
-    2404.56 above) and at :math:`Re = 20`.
-
-    >>> round(clift_drag_coefficient(1.0), 3)
-    27.156
-    """
-    re = _require_positive("re", re)
-    if re > 1e6:
-        raise ValueError(f"re must be <= 1e6 (range of the Clift correlation), got {re!r}")
-    return float(fluids.drag.Clift(re))
 
 
 # ------------------------------------------------------ Darcy-form helpers
@@ -567,7 +518,7 @@ def permeability_foumeny(porosity: float, particle_diameter: float, tube_diamete
 
     Independent of the tube diameter (checked here only to be > d_p); the
     seed pairs it with the mean-porosity correlation of its eq (7),
-    :func:`validation.porosity.mean_porosity_foumeny`.
+    :func:`validation.beds.porosity.mean_porosity_foumeny`.
 
     >>> round(viscous_coefficient(permeability_foumeny(0.4, 1e-3, 1e-2), 0.4, 1e-3), 1)
     130.0
@@ -681,3 +632,32 @@ def all_permeabilities(porosity: float, particle_diameter: float, tube_diameter:
     for method in FLUIDS_DARCY_METHODS:
         result[f"fluids: {method}"] = permeability_fluids(method, porosity, particle_diameter, tube_diameter)
     return result
+
+
+def correlation_column(name: str) -> str:
+    """The results-table column of a wall correlation's permeability [m^2].
+
+    >>> correlation_column("Di Felice & Gibilaro"), correlation_column("Eisfeld & Schnitzlein")
+    ('k_di_felice_gibilaro', 'k_eisfeld_schnitzlein')
+    """
+    return "k_" + "_".join(name.lower().replace("&", " ").replace("-", " ").split())
+
+
+def bed_correlations(porosity: float, particle_diameter: float, tube_diameter: float) -> dict[str, float | None]:
+    """Ergun's and every wall correlation's permeability [m^2], keyed by results-table column.
+
+    ``ergun_permeability`` and :func:`correlation_column` of each name in
+    :data:`WALL_CORRELATIONS`; a correlation outside its declared range gives None (no
+    value, not a failed run).
+
+    >>> values = bed_correlations(0.4, 1e-3, 1e-2)
+    >>> round(values["k_reichelt"] / values["ergun_permeability"], 4)
+    0.81
+    """
+    values: dict[str, float | None] = {"ergun_permeability": float(permeability_ergun(porosity, particle_diameter))}
+    for name, function in WALL_CORRELATIONS.items():
+        try:
+            values[correlation_column(name)] = float(function(porosity, particle_diameter, tube_diameter))
+        except ValueError:
+            values[correlation_column(name)] = None
+    return values

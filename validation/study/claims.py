@@ -1,0 +1,408 @@
+"""The study's claims: what the suite asserts about the seed's cases, one function each.
+
+Each function reads the campaign table and returns a :class:`validation.claims.Claim`
+(the machinery is in :mod:`validation.claims`); :func:`claims_for_tier` lists the claims
+each tier's campaign is meant to evaluate. The cases they read are the named instances of
+:mod:`validation.study.instances`, the same objects the tiers run.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+import pandas as pd
+
+from validation.adapters.sph_bed import BED_SPH_PARAMETERS
+from validation.beds.porosity import mean_porosity_benyahia_oneil, mean_porosity_dixon, mean_porosity_foumeny
+from validation.cases import CylinderArray, Pipe, PlanePoiseuille, RectangularDuct, SphereArray, TaylorGreen
+from validation.claims import (Claim, convergence_claim, finest_claim, finest_ok, judge, missing, select_runs,
+                               why_missing)
+from validation.convergence import convergence_study, spacing_from_counts
+from validation.references import reference_values
+from validation.study.instances import (
+    BED_STUDY,
+    CYLINDER_FRACTIONS,
+    PAPER_CYLINDER_FRACTIONS,
+    PAPER_SPHERE_FRACTIONS,
+    QUICK_BED,
+    QUICK_BED_RESOLUTION,
+    SEED_BED_RESOLUTION,
+    SEED_SPH_RESOLUTION,
+    SEED_SPHERE,
+    paper_beds,
+)
+
+__all__ = ["CLAIMS", "PAPER_BED_CLAIMS", "claims_for_tier", "paper_claims"]
+
+
+def claim_fem_sphere_drag(table: pd.DataFrame) -> Claim:
+    return finest_claim(
+        table, "fem-sphere-array-K",
+        "FEM drag K of a sphere in the seed's periodic cell (c = pi/48) matches the periodic-array value",
+        SEED_SPHERE, "fem", "K", "K_periodic", 1e-3,
+        "tracker: FEM converged to about 0.1 %; REFERENCES.md: the series is good to ~0.1 % at c <= 0.125")
+
+
+def claim_sph_sphere_drag(table: pd.DataFrame) -> Claim:
+    name = "sph-sphere-array-K"
+    statement = "SPH drag K at the seed's resolution (L0 = 6.25 um) matches the periodic-array value"
+    tolerance, source = 0.05, "seed (Navvab Kashani et al.), Fig. 3: SPH within about 5 % of its reference"
+    reference = reference_values(SEED_SPHERE).get("K_periodic")
+    rows = select_runs(table, SEED_SPHERE, "sph")
+    ok = rows[(rows["status"] == "ok") & np.isclose(rows["resolution"].astype(float), SEED_SPH_RESOLUTION)] \
+        if not rows.empty else rows
+    if ok.empty or "K" not in ok:
+        return missing(name, statement, tolerance, source, why_missing(rows, "sph", "the seed sphere cell"))
+    return judge(name, statement, float(ok.iloc[-1]["K"]), reference, tolerance, source)
+
+
+def claim_sph_sphere_matches_fem(table: pd.DataFrame) -> Claim:
+    name = "sph-sphere-array-K-vs-fem"
+    statement = "SPH drag K at the seed's resolution lies within 5 % of the FEM value in the same cell"
+    tolerance, source = 0.05, "seed (Navvab Kashani et al.), Fig. 3: SPH within about 5 % of its reference"
+    rows = select_runs(table, SEED_SPHERE, "sph")
+    ok = rows[(rows["status"] == "ok") & np.isclose(rows["resolution"].astype(float), SEED_SPH_RESOLUTION)] \
+        if not rows.empty else rows
+    _, fem = finest_ok(table, SEED_SPHERE, "fem", "K")
+    if ok.empty or "K" not in ok or fem is None:
+        return missing(name, statement, tolerance, source,
+                        why_missing(rows if fem is not None else select_runs(table, SEED_SPHERE, "fem"),
+                                     "sph" if fem is not None else "fem", "the seed sphere cell"))
+    return judge(name, statement, float(ok.iloc[-1]["K"]), float(fem["K"]), tolerance, source,
+                  note=f"FEM at resolution {fem['resolution']:g}")
+
+
+def claim_sph_drag_follows_periodic_array(table: pd.DataFrame) -> Claim:
+    """Which reference the SPH C_d of the seed's Figure 3 follows: the periodic array or Clift."""
+    name = "sph-drag-follows-periodic-array"
+    statement = ("Over the seed's Re sweep the SPH C_d of the periodic cell is closer to the periodic-array value "
+                 "than to Clift's isolated-sphere correlation (REFERENCES.md: the seed's comparison mixes them)")
+    source = "the measured ratio of the mean relative distances to Clift and to the periodic array must exceed 1"
+    rows = table[(table["backend"] == "sph") & (table["case"] == "sphere-array") & (table["status"] == "ok")] \
+        if not table.empty and "case" in table else table
+    if rows.empty or "drag_coefficient" not in rows:
+        return missing(name, statement, 0.0, source, "no successful sph sphere-array run", "at_least")
+    rows = rows[np.isclose(rows["resolution"].astype(float), SEED_SPH_RESOLUTION)]
+    to_periodic, to_clift = [], []
+    for _, row in rows.iterrows():
+        case = SphereArray(solid_fraction=float(row["param_solid_fraction"]), re=float(row["param_re"]))
+        refs = reference_values(case)
+        cd = float(row["drag_coefficient"])
+        to_periodic.append(abs(cd / refs["drag_coefficient_periodic"] - 1))
+        to_clift.append(abs(cd / refs["drag_coefficient_clift"] - 1))
+    if not to_periodic:
+        return missing(name, statement, 0.0, source, "no sph sphere-array run at the seed's resolution", "at_least")
+    ratio = float(np.mean(to_clift) / max(np.mean(to_periodic), 1e-300))
+    return judge(name, statement, ratio, 1.0, 0.0, source, "at_least",
+                  note=f"{len(to_periodic)} Re values; mean distance to the periodic array "
+                       f"{np.mean(to_periodic):.3g}, to Clift {np.mean(to_clift):.3g}")
+
+
+def claim_sph_sphere_order(table: pd.DataFrame) -> Claim:
+    return convergence_claim(
+        table, "sph-sphere-array-order", "SPH drag K converges to the periodic-array value at order >= 1",
+        SEED_SPHERE, "sph", "K", "K_periodic", 1.0, 0.0,
+        "first order is the least a consistent SPH discretisation with corrected kernels should give "
+        "(suite's target, DESIGN.md)")
+
+
+def claim_sph_poiseuille_order(table: pd.DataFrame) -> Claim:
+    return convergence_claim(
+        table, "sph-plane-poiseuille-order", "SPH start-up Poiseuille flow rate converges to the Morris series at order >= 1",
+        PlanePoiseuille(), "sph", "flow_rate", "flow_rate", 1.0, 0.0,
+        "suite's target, DESIGN.md: 'SPH converges to the Morris series at order >= 1'")
+
+
+_FEM_CHANNEL_TOLERANCE = (1e-3, "tracker: FEM converged to about 0.1 %")
+
+
+def claim_fem_poiseuille_flow_rate(table: pd.DataFrame) -> Claim:
+    return finest_claim(table, "fem-plane-poiseuille-flow-rate",
+                         "FEM flow rate of plane Poiseuille flow matches the analytic value",
+                         PlanePoiseuille(), "fem", "flow_rate", "flow_rate", *_FEM_CHANNEL_TOLERANCE)
+
+
+def claim_fem_duct_flow_rate(table: pd.DataFrame) -> Claim:
+    return finest_claim(table, "fem-duct-flow-rate",
+                         "FEM flow rate of the rectangular duct matches White's series (eq. 3-48)",
+                         RectangularDuct(), "fem", "flow_rate", "flow_rate", *_FEM_CHANNEL_TOLERANCE)
+
+
+def claim_fem_pipe_flow_rate(table: pd.DataFrame) -> Claim:
+    return finest_claim(table, "fem-pipe-flow-rate", "FEM flow rate of the pipe matches Hagen-Poiseuille",
+                         Pipe(), "fem", "flow_rate", "flow_rate", *_FEM_CHANNEL_TOLERANCE)
+
+
+
+def _cylinder_claim(solid_fraction: float) -> Callable[[pd.DataFrame], Claim]:
+    def claim(table: pd.DataFrame) -> Claim:
+        return finest_claim(
+            table, f"fem-cylinder-array-c{solid_fraction:g}",
+            f"FEM drag F/(mu U) of a square array of cylinders at c = {solid_fraction:g} matches Sangani & Acrivos",
+            CylinderArray(solid_fraction=solid_fraction), "fem", "F_over_mu_U", "F_over_mu_U",
+            2e-3, "tracker: within 0.2 % of Sangani & Acrivos' (1982) table")
+
+    claim.__name__ = f"claim_fem_cylinder_array_c{solid_fraction:g}"
+    return claim
+
+
+def _taylor_green_errors(table: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
+    rows = select_runs(table, TaylorGreen(), "sph")
+    ok = rows[rows["status"] == "ok"] if not rows.empty else rows
+    if not ok.empty and "decay_rate" in ok:
+        ok = ok[ok["decay_rate"].notna()].sort_values("resolution")
+    return rows, ok
+
+
+def claim_sph_taylor_green_stable(table: pd.DataFrame) -> Claim:
+    name = "sph-taylor-green-stable"
+    statement = "SPH (shifting, non-negative pressure) runs the Taylor-Green vortex to t = 2 without blowing up"
+    source = ("tracker: stable to t = 2 (PySPH 1.0b2's ISPH without shifting blew up at t = 0.65, nx = 50); "
+              "the time reached must be the end time to one time step")
+    rows, ok = _taylor_green_errors(table)
+    if ok.empty:
+        return missing(name, statement, 0.0, source, why_missing(rows, "sph", "taylor-green"))
+    best = ok.iloc[-1]
+    error = float(best["decay_rate"] / best["decay_rate_exact"] - 1.0)
+    return judge(name, statement, float(best["simulated_time"]), TaylorGreen().end_time,
+                  float(best["time_step"]) / TaylorGreen().end_time, source,
+                  note=f"nx = {best['resolution']:g}; decay-rate error {error:+.1%} (not part of this claim: "
+                       f"see sph-taylor-green-decay-rate in the paper tier)")
+
+
+def claim_sph_taylor_green_decay(table: pd.DataFrame) -> Claim:
+    name = "sph-taylor-green-decay-rate"
+    statement = "SPH decays the Taylor-Green vortex at the exact rate -8 pi^2 / Re"
+    tolerance = 0.05
+    source = "suite's target for a verification-grade solver at nx = 100: 5 % on the decay rate"
+    rows, ok = _taylor_green_errors(table)
+    if ok.empty:
+        return missing(name, statement, tolerance, source, why_missing(rows, "sph", "taylor-green"))
+    best = ok.iloc[-1]
+    return judge(name, statement, float(best["decay_rate"]), float(best["decay_rate_exact"]), tolerance,
+                  source, note=f"nx = {best['resolution']:g}, t = {best['simulated_time']:.3g}")
+
+
+def claim_sph_taylor_green_refines(table: pd.DataFrame) -> Claim:
+    name = "sph-taylor-green-error-falls"
+    statement = "The SPH Taylor-Green decay-rate error falls as the resolution doubles"
+    source = "a consistent discretisation: its error must fall under refinement"
+    rows, ok = _taylor_green_errors(table)
+    if len(ok) < 2:
+        return missing(name, statement, 0.0, source,
+                        why_missing(rows, "sph", "taylor-green at two or more resolutions"), "at_least")
+    err = (ok["decay_rate"] / ok["decay_rate_exact"] - 1.0).abs().to_numpy()
+    ratio = float(err[-2] / err[-1]) if err[-1] > 0 else float("inf")
+    return judge(name, statement, ratio, 1.0, 0.0, source, "at_least",
+                  note=f"error ratio coarse/fine at nx = {', '.join(f'{r:g}' for r in ok['resolution'])}: "
+                       f"{', '.join(f'{e:.3g}' for e in err)}")
+
+
+CLAIMS: list[Callable[[pd.DataFrame], Claim]] = [
+    claim_fem_sphere_drag,
+    claim_sph_taylor_green_stable,
+    *(_cylinder_claim(c) for c in CYLINDER_FRACTIONS),
+    claim_fem_poiseuille_flow_rate,
+    claim_fem_duct_flow_rate,
+    claim_fem_pipe_flow_rate,
+    claim_sph_poiseuille_order,
+]
+
+
+# --- Micro-packed beds (validation.adapters.sph_bed) -----------------------------------------
+
+#: The seed's Darcy fits: "all lines passing through the origin with R^2 being 96 % or better".
+SEED_DARCY_R2 = 0.96
+
+
+def _bed_rows(table: pd.DataFrame, cases, resolution: float | None) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """(all rows, successful rows) of the SPH runs of ``cases`` (at ``resolution`` if given)."""
+    parts = [select_runs(table, case, "sph") for case in cases]
+    parts = [p for p in parts if not p.empty]
+    rows = pd.concat(parts) if parts else table.iloc[0:0]
+    if not rows.empty and resolution is not None:
+        rows = rows[np.isclose(rows["resolution"].astype(float), resolution)]
+    ok = rows[rows["status"] == "ok"] if not rows.empty else rows
+    if not ok.empty and "permeability" in ok:
+        ok = ok[ok["permeability"].notna()]
+    elif not ok.empty:
+        ok = ok.iloc[0:0]
+    return rows, ok
+
+
+def claim_bed_darcy_r2(table: pd.DataFrame) -> Claim:
+    """The quick-tier bed's pressure gradient is linear in U through the origin (Darcy)."""
+
+    name = "sph-bed-darcy-r2"
+    statement = ("Darcy's law holds in the coarse SPH bed (D/dp = 5.2): dP/L against U at 4 velocities, "
+                 "fitted through the origin, has R^2 >= 0.96")
+    source = "seed, Fig. 5: all Darcy fits through the origin with R^2 of 96 % or better"
+    rows, ok = _bed_rows(table, (QUICK_BED,), QUICK_BED_RESOLUTION)
+    if ok.empty or "darcy_r2" not in ok:
+        return missing(name, statement, 0.0, source, why_missing(rows, "sph", "the quick packed bed"), "at_least")
+    best = ok.iloc[-1]
+    note = (f"resolution {best['resolution']:g}; Stokes flow is linear, so this checks the steadiness and "
+            f"the fit more than the physics; steady at every velocity: {best.get('all_steady')}")
+    return judge(name, statement, float(best["darcy_r2"]), SEED_DARCY_R2, 0.0, source, "at_least", note=note)
+
+
+def claim_bed_porosity(table: pd.DataFrame) -> Claim:
+    """The generated bed's mean porosity against Foumeny's correlation (seed eq 7)."""
+
+    name = "bed-porosity-foumeny"
+    statement = ("The mean porosity of the quick-tier packing (D/dp = 5.2) matches Foumeny's correlation "
+                 "(seed eq 7)")
+    tolerance = 0.06
+    source = ("validation/beds/packing.py (benchmarks/packing.py, seeds 1-3): LS packings within 0.024 of Foumeny "
+              "for the seed's 2.2 dp cells, i.e. 6 % at D/dp = 5.2")
+    reference = mean_porosity_foumeny(QUICK_BED.diameter_ratio)
+    rows, ok = _bed_rows(table, (QUICK_BED,), QUICK_BED_RESOLUTION)
+    if ok.empty or "porosity" not in ok:
+        return missing(name, statement, tolerance, source, why_missing(rows, "sph", "the quick packed bed"))
+    best = ok.iloc[-1]
+    note = (f"Benyahia-O'Neill {mean_porosity_benyahia_oneil(QUICK_BED.diameter_ratio):.4f}, Dixon "
+            f"{mean_porosity_dixon(QUICK_BED.diameter_ratio):.4f}; slice {best.get('bed_length_dp', float('nan')):.3g} dp")
+    return judge(name, statement, float(best["porosity"]), reference, tolerance, source, note=note)
+
+
+def claim_bed_darcy_r2_all(table: pd.DataFrame) -> Claim:
+    """Every one of the seed's eight beds gives a Darcy fit with R^2 >= 0.96."""
+
+    name = "sph-beds-darcy-r2"
+    statement = "Darcy's law holds in all eight SPH beds (D/dp = 5.2 ... 15.1): smallest R^2 >= 0.96"
+    source = "seed, Fig. 5: all Darcy fits through the origin with R^2 of 96 % or better"
+    beds = paper_beds()
+    rows, ok = _bed_rows(table, beds, SEED_BED_RESOLUTION)
+    if len(ok) < len(beds) or "darcy_r2" not in ok:
+        return missing(name, statement, 0.0, source,
+                        why_missing(rows, "sph", f"all {len(beds)} seed beds at 32 across") +
+                        f" ({len(ok)} of {len(beds)} ok)", "at_least")
+    return judge(name, statement, float(ok["darcy_r2"].min()), SEED_DARCY_R2, 0.0, source, "at_least",
+                  note=f"R^2 of the eight beds: {', '.join(f'{r:.4f}' for r in ok['darcy_r2'])}")
+
+
+def claim_bed_ergun_large_ratio(table: pd.DataFrame) -> Claim:
+    """Mean k_SPH / k_Ergun over the beds with D/dp >= 10 is 1 within 20 %."""
+
+    name = "sph-beds-ergun-large-ratio"
+    statement = ("SPH bed permeability approaches Ergun's (at each packing's porosity) for D/dp >= 10: "
+                 "mean k_SPH / k_Ergun over D/dp = 10.4, 11.6, 13.1, 15.1 within 20 % of 1")
+    tolerance = 0.2
+    source = ("seed, Fig. 6 and conclusion: 'in line with that given by the Ergun model for D/dp > 10' (no "
+              "number given; 20 % is this suite's reading of 'in line' in Fig. 6)")
+    beds = [b for b in paper_beds() if b.diameter_ratio >= 10.0]
+    rows, ok = _bed_rows(table, beds, SEED_BED_RESOLUTION)
+    if len(ok) < len(beds) or "ergun_permeability" not in ok:
+        return missing(name, statement, tolerance, source,
+                        why_missing(rows, "sph", "the D/dp >= 10 seed beds at 32 across") +
+                        f" ({len(ok)} of {len(beds)} ok)")
+    ratios = ok["permeability"].astype(float) / ok["ergun_permeability"].astype(float)
+    # what the study bed says about these runs: its SPH k is within 5 % of the FEM's only
+    # from d_p ~ 15 h (validation.adapters.sph_bed, "Resolution")
+    spans = ok["resolution"].astype(float) / (ok["param_diameter_ratio"].astype(float)
+                                              * BED_SPH_PARAMETERS["h_over_spacing"])  # d_p / h
+    return judge(name, statement, float(ratios.mean()), 1.0, tolerance, source,
+                  note=f"k_SPH / k_Ergun: {', '.join(f'{r:.3g}' for r in ratios)}; d_p spans "
+                       f"{', '.join(f'{n:.1f}' for n in spans)} smoothing lengths (the study bed's SPH k "
+                       f"is within 5 % of the FEM's from ~15)")
+
+
+def _resolution_study_note(resolutions: np.ndarray, values: np.ndarray) -> str:
+    """Celik et al.'s (2008) study of the finest three runs, in words (no reference)."""
+
+    if len(resolutions) < 3:
+        return f"{len(resolutions)} resolutions: no convergence study"
+    try:
+        study = convergence_study(spacing_from_counts(resolutions, 1), values)
+    except ValueError as error:
+        return f"convergence study: {error}"
+    if study.convergence_type != "monotonic":
+        return f"convergence {study.convergence_type}"
+    return (f"monotonic, observed order {study.observed_order:.2f}, Richardson {study.extrapolated:.3g}, "
+            f"GCI fine {study.gci_fine:.2g}")
+
+
+def claim_bed_sph_vs_fem(table: pd.DataFrame) -> Claim:
+    """The SPH bed permeability at the finest resolution of its study against the FEM's."""
+
+    name = "sph-bed-k-vs-fem"
+    statement = ("SPH permeability of the D/dp = 5.2 study bed at the finest resolution of its study "
+                 "(up to 80 particles across D) lies within 18 % of the FEM permeability of the same packing")
+    tolerance = 0.18
+    source = ("5 %: the seed's SPH accuracy on its sphere benchmark (Fig. 3); 13 %: the FEM bed's estimated "
+              "error (reference.bed: >= 2 % from the mesh, +11 % from the 1 % sphere shrink)")
+    rows = select_runs(table, BED_STUDY, "sph")
+    ok = rows[rows["status"] == "ok"] if not rows.empty else rows
+    if not ok.empty and "permeability" in ok:
+        ok = ok[ok["permeability"].notna()]
+    _, fem = finest_ok(table, BED_STUDY, "fem", "permeability")
+    if ok.empty or "permeability" not in ok or fem is None:
+        return missing(name, statement, tolerance, source,
+                        why_missing(rows if fem is not None else select_runs(table, BED_STUDY, "fem"),
+                                     "sph" if fem is not None else "fem", "the D/dp = 5.2 study bed"))
+    resolutions = ok["resolution"].to_numpy(float)
+    k = ok["permeability"].to_numpy(float)
+    note = (f"SPH k at {', '.join(f'{r:g}' for r in resolutions)} across: {', '.join(f'{v:.3g}' for v in k)} "
+            f"m^2 ({_resolution_study_note(resolutions, k)}); FEM at {fem['resolution']:g} elements per d_p")
+    return judge(name, statement, float(k[-1]), float(fem["permeability"]), tolerance, source, note=note)
+
+
+CLAIMS += [claim_bed_darcy_r2, claim_bed_porosity]
+PAPER_BED_CLAIMS: list[Callable[[pd.DataFrame], Claim]] = [claim_bed_darcy_r2_all, claim_bed_ergun_large_ratio,
+                                                           claim_bed_sph_vs_fem]
+
+
+def _half_unit_of_last_digit(value: float) -> float:
+    """Half a unit in the last printed digit of a tabulated value: 15.4 -> 0.05, 2.810 -> 0.0005.
+
+    >>> _half_unit_of_last_digit(15.4), _half_unit_of_last_digit(2.81)
+    (0.05, 0.005)
+    """
+    text = repr(float(value))
+    decimals = len(text.split(".")[1]) if "." in text and "e" not in text else 0
+    return 0.5 * 10.0**-decimals
+
+
+def _zick_homsy_claim(solid_fraction: float, K_table: float) -> Callable[[pd.DataFrame], Claim]:
+    # Tracker: FEM within 0.2 % of Zick & Homsy; but no tighter than the table's own rounding.
+    # (The tuple drops trailing zeros, 2.810 -> 2.81, so the rounding bound is conservative there.)
+    tolerance = max(2e-3, _half_unit_of_last_digit(K_table) / K_table)
+
+    def claim(table: pd.DataFrame) -> Claim:
+        case = SphereArray(solid_fraction=solid_fraction)
+        rows, best = finest_ok(table, case, "fem", "K")
+        name = f"fem-sphere-array-c{solid_fraction:g}"
+        statement = f"FEM drag K of a simple cubic array at c = {solid_fraction:g} matches Zick & Homsy's table"
+        source = "tracker: within 0.2 % of Zick & Homsy (1982), or half a unit of the table's last digit if larger"
+        if best is None:
+            return missing(name, statement, tolerance, source, why_missing(rows, "fem", case.cli_name))
+        return judge(name, statement, float(best["K"]), K_table, tolerance, source,
+                      note=f"finest resolution {best['resolution']:g}")
+
+    claim.__name__ = f"claim_fem_sphere_array_c{solid_fraction:g}"
+    return claim
+
+
+def paper_claims() -> list[Callable[[pd.DataFrame], Claim]]:
+    """The quick claims plus the table sweeps of the paper tier."""
+
+    extra: list[Callable[[pd.DataFrame], Claim]] = []
+    try:
+        from reference.analytic import ZICK_HOMSY_SIMPLE_CUBIC
+    except ImportError:
+        table_K = {}
+    else:
+        table_K = dict(ZICK_HOMSY_SIMPLE_CUBIC)
+    extra += [_zick_homsy_claim(c, table_K[c]) for c in PAPER_SPHERE_FRACTIONS if c in table_K]
+    extra += [_cylinder_claim(c) for c in PAPER_CYLINDER_FRACTIONS if c not in CYLINDER_FRACTIONS]
+    return [*CLAIMS, claim_sph_sphere_drag, claim_sph_sphere_order, *extra, *PAPER_BED_CLAIMS]
+
+
+def claims_for_tier(tier: str) -> list[Callable[[pd.DataFrame], Claim]]:
+    """The claims a tier's campaign is meant to evaluate (``quick`` or ``paper``)."""
+    if tier == "quick":
+        return list(CLAIMS)
+    if tier == "paper":
+        return paper_claims()
+    raise ValueError(f"unknown tier {tier!r}; known tiers: quick, paper")

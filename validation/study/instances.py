@@ -1,0 +1,96 @@
+"""The study's named cases and sweeps: each defined once, imported by the tiers, claims and figures.
+
+The seed is Navvab Kashani et al. (SPH of micro-packed beds; ``../shared/seed/`` beside the
+repository). Claims match runs on exact case parameters, so a case instance written out
+twice could drift and turn a claim into "not evaluated" without a word: every instance the
+tiers run and the claims and figures read is here.
+"""
+
+from __future__ import annotations
+
+import math
+
+from validation.cases import PackedBed, SphereArray
+
+__all__ = [
+    "BED_STUDY",
+    "BED_STUDY_FEM_RESOLUTIONS",
+    "BED_STUDY_RESOLUTIONS",
+    "BED_SUPERFICIAL_VELOCITY",
+    "CYLINDER_FRACTIONS",
+    "FEM_BED_SWEEP_RATIOS",
+    "PAPER_CYLINDER_FRACTIONS",
+    "PAPER_SPHERE_FRACTIONS",
+    "QUICK_BED",
+    "QUICK_BED_RESOLUTION",
+    "SEED_BED_RESOLUTION",
+    "SEED_DIAMETER_RATIOS",
+    "SEED_FIGURE3_RE",
+    "SEED_SPHERE",
+    "SEED_SPH_RESOLUTION",
+    "paper_beds",
+    "seed_re_sweep",
+]
+
+#: The seed's Table 1 cell: a sphere of d = 100 um in a periodic 200 um cube, c = pi/48, at Re = 0.01.
+SEED_SPHERE = SphereArray(solid_fraction=math.pi / 48.0, re=0.01)
+#: Particles across the 200 um cell at the seed's L0 = 6.25 um (Table 1).
+SEED_SPH_RESOLUTION = 32.0
+#: Particles across the bed diameter D = 200 um at the seed's L0 = 6.25 um (Table 2).
+SEED_BED_RESOLUTION = 32.0
+
+#: Square arrays of cylinders of the quick tier (dilute to moderately dense).
+CYLINDER_FRACTIONS = (0.05, 0.1, 0.2)
+
+#: The seed's Figure 3: C_d of a sphere in a periodic cell against Re (Table 1 cell).
+SEED_FIGURE3_RE = (0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0)
+
+
+# Solid fractions of Zick & Homsy's (1982) simple-cubic table and of Sangani & Acrivos'
+# (1982) square-array table (as transcribed in reference.analytic), below touching.
+PAPER_SPHERE_FRACTIONS = (0.027, 0.064, 0.125, 0.216, 0.343, 0.45)
+PAPER_CYLINDER_FRACTIONS = (0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6)
+# Bed-to-particle diameter ratios of the seed's micro-packed beds.
+SEED_DIAMETER_RATIOS = (5.2, 5.8, 6.6, 7.5, 10.4, 11.6, 13.1, 15.1)
+# Superficial velocity of the bed runs [m/s]: Darcy regime (Re_p ~ 4e-3 at D/dp = 5.2) and
+# slow enough for the ISPH solver in the pores (docs/2026-12-13-sph-bed-runs.md: at 2.5e-3 m/s the
+# n = 16 bed lost a particle within 13 steps; at 1e-4 m/s it ran stably).
+BED_SUPERFICIAL_VELOCITY = 1e-4
+# The quick tier's bed: the seed's smallest D/dp, coarse (24 across D; at 16 across the
+# mirror walls of the seed did not hold, see docs/2026-12-13-sph-bed-runs.md).
+QUICK_BED = PackedBed(diameter_ratio=5.2, superficial_velocity=BED_SUPERFICIAL_VELOCITY)
+QUICK_BED_RESOLUTION = 24.0
+# The SPH resolution study of one bed : D/dp = 5.2 at 24 to 80 particles across D (64: 55,847 particles,
+# ~10 minutes here, 80: ~109,000; docs/2026-12-13-sph-bed-runs.md, "Resolution"). The periodic
+# length is rounded to the particle spacing (validation.beds.geometry.bed_packing), and a packing
+# is generated for that length, so the case's 2.2 dp would give a different packing at each
+# resolution (measured: porosity 0.422 / 0.436 / 0.431 at 24 / 32 / 40). 3.25 dp = 125 um
+# is a multiple of the spacing D / n at all six and at least the 13 spacings the neighbour
+# search needs at 24: one packing (75 spheres) for the whole study, and for the FEM beside it.
+BED_STUDY = PackedBed(diameter_ratio=5.2, superficial_velocity=BED_SUPERFICIAL_VELOCITY,
+                      length_in_particle_diameters=3.25)
+BED_STUDY_RESOLUTIONS = (24.0, 32.0, 40.0, 48.0, 64.0, 80.0)
+# The FEM beside it, elements per d_p (docs/2026-12-13-fem-bed.md: the mesh has no asymptotic range at
+# the contacts, so the finest mesh that fits the machine is the reference).
+BED_STUDY_FEM_RESOLUTIONS = (3.0, 4.0, 5.0, 6.0)
+
+
+# The seed's beds beyond 5.2 that the paper tier also runs with the FEM (see paper_tier).
+# Measured 2026-12-15 at 3 elements per d_p: 5.8 in 2.8 min (47,000 elements; its packing has
+# a sphere pole 1e-10 m from a periodic plane, which reference.meshes.packed_tube moves the
+# plane off), 6.6 in 6.5 min (82,000); 7.5 meshed for 23 min and then failed in the inverse
+# isoparametric map of a curved element (reference.mapping); the larger ratios' slices
+# (4-6 d_p long, to hold 13 SPH spacings) need 0.3-0.9 million elements, beyond this
+# machine's memory.
+FEM_BED_SWEEP_RATIOS = (5.8, 6.6)
+
+
+def paper_beds() -> tuple[PackedBed, ...]:
+    """The seed's eight beds (D/dp = SEED_DIAMETER_RATIOS), at BED_SUPERFICIAL_VELOCITY."""
+    return tuple(PackedBed(diameter_ratio=r, superficial_velocity=BED_SUPERFICIAL_VELOCITY)
+                 for r in SEED_DIAMETER_RATIOS)
+
+
+def seed_re_sweep() -> tuple[SphereArray, ...]:
+    """The seed's Figure 3 sweep: :data:`SEED_SPHERE`'s cell at each Re of :data:`SEED_FIGURE3_RE`."""
+    return tuple(SphereArray(solid_fraction=SEED_SPHERE.solid_fraction, re=re) for re in SEED_FIGURE3_RE)

@@ -1,0 +1,105 @@
+"""The campaign tiers of the study: ``quick`` (CI and the default report) and ``paper`` (hours)."""
+
+from __future__ import annotations
+
+from validation.campaign import RunSpec, TierEntry, specs_from_entries
+from validation.cases import CylinderArray, Pipe, PlanePoiseuille, RectangularDuct, SphereArray, TaylorGreen
+from validation.study.instances import (
+    BED_STUDY,
+    BED_STUDY_FEM_RESOLUTIONS,
+    BED_STUDY_RESOLUTIONS,
+    CYLINDER_FRACTIONS,
+    FEM_BED_SWEEP_RATIOS,
+    PAPER_CYLINDER_FRACTIONS,
+    PAPER_SPHERE_FRACTIONS,
+    QUICK_BED,
+    QUICK_BED_RESOLUTION,
+    SEED_BED_RESOLUTION,
+    SEED_SPH_RESOLUTION,
+    SEED_SPHERE,
+    paper_beds,
+    seed_re_sweep,
+)
+
+__all__ = ["TIERS", "paper_tier", "quick_tier", "tier_specs"]
+
+
+def quick_tier() -> list[TierEntry]:
+    """CI and the default report: about two minutes of FEM on 2 cores (SPH: see its entries).
+
+    Extend it by appending entries as backends land; each entry is cheap at the
+    resolutions given (FEM times measured on this machine: sphere cell at 16, 15-30 s,
+    at 20, 37 s; every other run below 3 s).
+    """
+    return [
+        # Convergence of the FEM drag in the seed's cell.
+        TierEntry((SEED_SPHERE,), ("fem",), (8.0, 12.0, 16.0, 20.0)),
+        # SPH in the same cell, coarse (one point of the seed's Figure 3; 3D SPH at the
+        # seed's 32 across takes tens of minutes here, so its study is in the paper tier).
+        TierEntry((SEED_SPHERE,), ("sph",), (12.0,)),
+        # Taylor-Green to t = 2 (SPH, with shifting): stability.
+        TierEntry((TaylorGreen(),), ("sph",), (25.0, 50.0)),
+        # Square arrays of cylinders against Sangani & Acrivos.
+        TierEntry(tuple(CylinderArray(solid_fraction=c) for c in CYLINDER_FRACTIONS), ("fem",), (8.0, 16.0, 32.0)),
+        # Channels against their analytic solutions.
+        # P2 velocity is exact for the parabola: one FEM run, no convergence study.
+        TierEntry((PlanePoiseuille(),), ("fem",), (8.0,)),
+        TierEntry((PlanePoiseuille(),), ("sph",), (8.0, 16.0, 32.0)),
+        TierEntry((RectangularDuct(), Pipe()), ("fem",), (2.0, 3.0, 4.0)),
+        # One coarse bed (D/dp = 5.2, 24 SPH particles across D, the beds' parameters): the
+        # bed pipeline end to end in about 20 s here (validation.adapters.sph_bed; k is still ~4 x
+        # the FEM's at this resolution, 1.25 x at 64 across: the pores are not resolved).
+        TierEntry((QUICK_BED,), ("sph",), (QUICK_BED_RESOLUTION,)),
+    ]
+
+
+def paper_tier() -> list[TierEntry]:
+    """The seed's resolutions and sweeps (hours), on top of the quick tier."""
+    seed_re = seed_re_sweep()
+    return [
+        *quick_tier(),
+        # Convergence of the SPH drag in the seed's cell, up to its 32 particles across.
+        TierEntry((SEED_SPHERE,), ("sph",), (12.0, 16.0, 24.0, SEED_SPH_RESOLUTION)),
+        # Taylor-Green accuracy and its convergence.
+        TierEntry((TaylorGreen(),), ("sph",), (25.0, 50.0, 100.0)),
+        TierEntry(tuple(CylinderArray(solid_fraction=c) for c in CYLINDER_FRACTIONS), ("sph",), (20.0, 40.0, 80.0)),
+        # The seed's Fig. 3: SPH at its resolution (32 particles across the cell), FEM at its default.
+        TierEntry(seed_re, ("sph",), (SEED_SPH_RESOLUTION,)),
+        TierEntry(seed_re[:1], ("fem",), (24.0,)),
+        # Zick & Homsy's table, FEM.
+        TierEntry(tuple(SphereArray(solid_fraction=c) for c in PAPER_SPHERE_FRACTIONS), ("fem",),
+                  (12.0, 16.0, 20.0, 24.0)),
+        # Sangani & Acrivos' table, FEM.
+        TierEntry(tuple(CylinderArray(solid_fraction=c) for c in PAPER_CYLINDER_FRACTIONS), ("fem",),
+                  (16.0, 32.0, 64.0)),
+        # Channels: SPH refinement beyond the quick tier.
+        TierEntry((PlanePoiseuille(),), ("sph",), (8.0, 16.0, 32.0, 64.0)),
+        # (the SPH backend declares the pipe but no rectangular duct: validation.adapters.sph)
+        TierEntry((Pipe(),), ("sph",), (8.0, 16.0, 32.0)),
+        # The seed's micro-packed beds (SPH at the seed's L0 = 6.25 um, 32 across D), at the
+        # bed runs' velocity BED_SUPERFICIAL_VELOCITY; the bed claims read these.
+        TierEntry(paper_beds(), ("sph",), (SEED_BED_RESOLUTION,)),
+        # The second backend on the same packing (validation.adapters.fem.fem_bed_packing) at
+        # the seed's smallest D/dp: FEM at h = d_p / 3, / 4, / 5, about 1-2 minutes each here
+        # (k against mesh size and shrink: docs/2026-12-13-fem-bed.md).
+        TierEntry((QUICK_BED,), ("fem",), (3.0, 4.0, 5.0)),
+        # and on the packings of FEM_BED_SWEEP_RATIOS at 3 elements per d_p (on the study bed
+        # within 2.6 % of 6 per d_p): a second estimate of k beside the SPH at the seed's resolution.
+        TierEntry(tuple(b for b in paper_beds() if b.diameter_ratio in FEM_BED_SWEEP_RATIOS), ("fem",), (3.0,)),
+        # The resolution study of the SPH bed permeability on one packing, with the FEM on
+        # the same packing (validation.study.claims.claim_bed_sph_vs_fem).
+        TierEntry((BED_STUDY,), ("sph",), BED_STUDY_RESOLUTIONS),
+        TierEntry((BED_STUDY,), ("fem",), BED_STUDY_FEM_RESOLUTIONS),
+    ]
+
+
+TIERS = {"quick": quick_tier, "paper": paper_tier}
+
+
+def tier_specs(name: str) -> list[RunSpec]:
+    """The run specs of the tier called ``name`` (``quick`` or ``paper``)."""
+    try:
+        entries = TIERS[name]()
+    except KeyError:
+        raise ValueError(f"unknown tier {name!r}; known tiers: {', '.join(TIERS)}") from None
+    return specs_from_entries(entries)
