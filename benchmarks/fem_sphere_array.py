@@ -19,7 +19,7 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
-REFERENCE_K = 2.8419  # Zick & Homsy / Sangani & Acrivos at c = pi/48 (REFERENCES.md)
+REFERENCE_K = 2.8419  # Zick & Homsy / Sangani & Acrivos at c = pi/48 (docs/reference-facts.md)
 
 
 def _run_one(solid_fraction, mesh_size):

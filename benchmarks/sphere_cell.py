@@ -45,7 +45,7 @@ import time
 
 from sph.setups import sphere_in_periodic_cell
 
-K_PERIODIC = 2.8419  # simple cubic array at c = pi/48 (Zick & Homsy 1982; REFERENCES.md)
+K_PERIODIC = 2.8419  # simple cubic array at c = pi/48 (Zick & Homsy 1982; docs/reference-facts.md)
 
 
 def steady_run(n):

@@ -8,7 +8,7 @@ kinetic-energy error against exp(-16 pi^2 t / Re), and last a line
 numba compilation (cached on disk after the first run), are run before timing starts.
 PySPH 1.0b2's ISPH scheme on the same case (``pysph run taylor_green --scheme isph --nx 100
 --max-steps 400 --disable-output``, serial, h/dx = 1; its PPE is scipy's unpreconditioned
-``bicgstab`` at scipy's default tolerance, 1e-5) is the issue's anchor: 63 s in session 1.
+``bicgstab`` at scipy's default tolerance, 1e-5) is the speed anchor: 63 s when first measured (2026-12-14).
 This machine's speed changed twofold within a day (PySPH took 60.7 s at 20:10 and 31.5 s
 at 20:30 on 2026-12-14): compare only runs made side by side.
 

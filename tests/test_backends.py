@@ -78,7 +78,7 @@ def test_fem_refuses_a_start_up_case_that_is_not_steady_yet():
 def test_fem_pipe_flow_rate_is_close_to_hagen_poiseuille_on_a_coarse_mesh():
     case = Pipe()
     record = FEMBackend().run(case, 2)
-    # Measured 3.4e-4 at resolution 2 (curved second-order geometry); 1e-3 is the tracker's FEM target.
+    # Measured 3.4e-4 at resolution 2 (curved second-order geometry); 1e-3 is the FEM target of docs/targets.md.
     assert record["flow_rate"] == pytest.approx(reference_values(case)["flow_rate"], rel=1e-3)
 
 

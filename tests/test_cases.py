@@ -22,7 +22,7 @@ from validation.cases import (
 EXPECTED_NAMES = {"plane-poiseuille", "duct", "pipe", "taylor-green", "sphere-array", "cylinder-array", "packed-bed"}
 
 
-def test_every_tracker_case_is_registered_and_builds_from_defaults():
+def test_every_case_is_registered_and_builds_from_defaults():
     assert set(CASES) == EXPECTED_NAMES
     for name, cls in CASES.items():
         case = cls()

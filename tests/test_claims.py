@@ -53,7 +53,7 @@ def test_select_runs_matches_all_case_parameters():
 
 
 def test_fem_sphere_claim_uses_the_finest_successful_run(monkeypatch):
-    reference = 2.8419  # K at c = pi/48, REFERENCES.md (Zick & Homsy 1982 table)
+    reference = 2.8419  # K at c = pi/48, docs/reference-facts.md (Zick & Homsy 1982 table)
     monkeypatch.setattr(claims_module, "reference_values", lambda case: {"K_periodic": reference})
     seed = SEED_SPHERE
     table = pd.DataFrame([

@@ -24,7 +24,7 @@ def coefficient(permeability, porosity=POROSITY, particle=PARTICLE):
 
 
 def test_clift_published_values():
-    # REFERENCES.md / fluids: Clift(0.01) = 2404.5618, Clift(1) = 27.156; last digit +-0.5.
+    # docs/reference-facts.md / fluids: Clift(0.01) = 2404.5618, Clift(1) = 27.156; last digit +-0.5.
     assert drag.clift_drag_coefficient(0.01) == pytest.approx(2404.5618, abs=5e-5)
     assert drag.clift_drag_coefficient(1.0) == pytest.approx(27.156, abs=5e-4)
 
@@ -50,7 +50,7 @@ def test_clift_rejects_reynolds_above_range():
 
 # --------------------------------------------- published check values (eps 0.4, D/dp 10)
 
-# REFERENCES.md, "Drag and packed-bed correlations": K at eps = 0.4, D/dp = 10,
+# docs/reference-facts.md, "Drag and packed-bed correlations": K at eps = 0.4, D/dp = 10,
 # as published there to four (three for Raichura) significant figures; Reichelt
 # has the same Darcy term as Mehta-Hawley (A_w = M, K1 = 150).
 CHECK_VALUES = {

@@ -100,7 +100,7 @@ def test_sphere_series_against_zick_homsy(c, k):
 
 
 def test_sphere_series_at_the_seed_cell():
-    # d / L = 0.5: c = pi/48, K = 2.8419 (REFERENCES.md), to its 5 digits
+    # d / L = 0.5: c = pi/48, K = 2.8419 (docs/reference-facts.md), to its 5 digits
     assert analytic.sphere_array_drag_series(math.pi / 48) == pytest.approx(
         2.8419, abs=5e-5)
 

@@ -1,6 +1,6 @@
 """Verification of the Taylor-Hood Stokes reference solver (reference.cases).
 
-Each test is one claim of the issue; tolerances say where they come from.  The 3D
+Each test is one claim of docs/targets.md; tolerances say where they come from.  The 3D
 cases use moderate meshes so that the default run stays within a few minutes on 2
 cores; the sharper sphere-array claims are marked ``slow``.
 """
@@ -18,7 +18,7 @@ from reference.cases import (extrapolate_to_touching, solve_cylinder_array,
 from reference.meshes import MeshGenerationError, _gmsh_model, sphere_in_periodic_cube
 
 SEED_FRACTION = math.pi / 48  # d / L = 0.5, the seed paper's cell
-SEED_K = 2.8419               # REFERENCES.md; the Sangani-Acrivos series gives 2.84192
+SEED_K = 2.8419               # docs/reference-facts.md; the Sangani-Acrivos series gives 2.84192
 
 
 def observed_order(errors, n_elements, dim):
@@ -74,7 +74,7 @@ def test_pipe_flow_rate_converges():
 # 1.275316e5, within it (see SANGANI_ACRIVOS_SQUARE_CYLINDERS and the next test)
 @pytest.mark.parametrize("c", [0.05, 0.1, 0.2, 0.4, 0.6, 0.7])
 def test_cylinder_array_against_sangani_acrivos(c):
-    # the issue's claim: within 0.2 % of Sangani & Acrivos' Table 1
+    # docs/targets.md: within 0.2 % of Sangani & Acrivos' Table 1
     result = solve_cylinder_array(c, 0.025)
     reference = analytic.cylinder_array_drag_sangani_acrivos(c)
     assert result.F_over_mu_U == pytest.approx(reference, rel=2e-3)
@@ -128,7 +128,7 @@ def test_cylinder_traction_drag_balances_body_force():
 def test_sphere_array_seed_cell_quick():
     """K at c = pi/48 on two moderate meshes: converging to 2.8419, flat MINRES.
 
-    At h = L/14 the error is 0.16 %; asserted: within 0.2 % (the issue's Zick &
+    At h = L/14 the error is 0.16 %; asserted: within 0.2 % (docs/targets.md, Zick &
     Homsy tolerance), decreasing from h = L/10, MINRES iterations under 150 at
     both, and the traction drag approaching (1 - c) f L^3.  The 0.05 % claim needs
     a finer mesh: see the slow test.
@@ -155,7 +155,7 @@ def test_sphere_array_seed_cell_quick():
 
 @pytest.mark.slow
 def test_sphere_array_seed_cell_within_005_percent():
-    """The issue's claim: K(pi/48) within 0.05 % of 2.8419 (h = L/22, ~1 min)."""
+    """A sharper claim than docs/targets.md's: K(pi/48) within 0.05 % of 2.8419 (h = L/22, ~1 min)."""
     result = solve_sphere_array(SEED_FRACTION, 0.045)
     print(f"sphere c = pi/48, h = 0.045: K = {result.K}, "
           f"iterations {result.iterations}, {result.wall_time_s:.1f} s")
@@ -172,7 +172,7 @@ ZICK_HOMSY_CASES.append((0.45, 28.1, 0.1))
 @pytest.mark.slow
 @pytest.mark.parametrize("c, k, mesh_size", ZICK_HOMSY_CASES)
 def test_sphere_array_against_zick_homsy(c, k, mesh_size):
-    """The issue's claim: within 0.2 % of Zick & Homsy's Table 2 at each tabulated c
+    """docs/targets.md: within 0.2 % of Zick & Homsy's Table 2 at each tabulated c
     below touching.  Where the table has 3 significant digits (c = 0.343, 0.45)
     its rounding, half a unit of the last digit, is added to the tolerance."""
     digits_error = {15.4: 0.05 / 15.4, 28.1: 0.05 / 28.1}.get(k, 0.0)
@@ -199,12 +199,12 @@ TOUCHING_FRACTIONS = (0.50, 0.51, 0.52)
 
 @pytest.mark.slow
 def test_sphere_array_touching_entry_by_extrapolation():
-    """The issue's claim at Zick & Homsy's touching entry, c = pi/6, K = 42.1.
+    """docs/targets.md's claim at Zick & Homsy's touching entry, c = pi/6, K = 42.1.
 
     A touching mesh is singular: K is solved at c = 0.50, 0.51, 0.52 (h = 0.15 L)
     and extrapolated to zero gap by a quadratic in g
     (:func:`reference.cases.extrapolate_to_touching`, which says why K is
-    regular in g).  Tolerance: the issue's 0.2 % plus the rounding of the
+    regular in g).  Tolerance: docs/targets.md's 0.2 % plus the rounding of the
     3-digit entry, 0.05 / 42.1 = 0.12 %.  The error budget, measured with
     ``benchmarks/fem_near_touching.py``, is far inside it: the extrapolation
     spread between quadratic and cubic fits over c = 0.45 (h = 0.1 L) to 0.52

@@ -29,7 +29,7 @@ def test_plane_poiseuille_flow_rate_tends_to_the_steady_value():
 
 
 def test_duct_reference_scales_whites_dimensionless_values():
-    # REFERENCES.md: a = 0.5, b = 1, G = mu = 1 gives Q = 0.1143408, u(0, 0) = 0.1138718; Q scales as
+    # docs/reference-facts.md: a = 0.5, b = 1, G = mu = 1 gives Q = 0.1143408, u(0, 0) = 0.1138718; Q scales as
     # G L^4 / mu and u as G L^2 / mu. Our 200 um x 100 um duct is that one scaled by L = 1e-4 m.
     case = RectangularDuct(width=200e-6, height=100e-6, pressure_gradient=1000.0, viscosity=1e-3)
     length, g_over_mu = 1e-4, 1000.0 / 1e-3
@@ -54,9 +54,9 @@ def test_pipe_reference_is_hagen_poiseuille():
 
 def test_sphere_array_references_are_named_apart_and_consistent():
     values = reference_values(SphereArray(solid_fraction=math.pi / 48, re=0.01))
-    # REFERENCES.md: K = 2.8419 at d/L = 0.5 (Zick & Homsy / series); a 0.1 % band covers the table interpolation.
+    # docs/reference-facts.md: K = 2.8419 at d/L = 0.5 (Zick & Homsy / series); a 0.1 % band covers the table interpolation.
     assert values["K_periodic"] == pytest.approx(2.8419, rel=1e-3)
-    assert values["K_clift"] == pytest.approx(2404.5618 * 0.01 / 24, rel=1e-6)  # Clift(0.01), REFERENCES.md
+    assert values["K_clift"] == pytest.approx(2404.5618 * 0.01 / 24, rel=1e-6)  # Clift(0.01), docs/reference-facts.md
     assert values["drag_coefficient_periodic"] == pytest.approx(24 * values["K_periodic"] / 0.01)
     case = SphereArray()
     k = values["permeability_periodic"]
@@ -72,7 +72,7 @@ def test_drag_coefficient_from_K_is_stokes_for_K_1():
 
 def test_cylinder_array_reference_agrees_with_the_dilute_series_at_small_c():
     values = reference_values(CylinderArray(solid_fraction=0.05))
-    # REFERENCES.md: the dilute series and the table agree closely at small c; 1 % is a loose bound.
+    # docs/reference-facts.md: the dilute series and the table agree closely at small c; 1 % is a loose bound.
     assert values["F_over_mu_U"] == pytest.approx(values["F_over_mu_U_series"], rel=1e-2)
 
 

@@ -12,7 +12,7 @@ from reports import build, figures
 from validation.study import claims as claims_module
 from validation.cases import PlanePoiseuille, SphereArray
 
-K_SEED = 2.8419  # K at c = pi/48 (REFERENCES.md); only used to make a synthetic table here
+K_SEED = 2.8419  # K at c = pi/48 (docs/reference-facts.md); only used to make a synthetic table here
 
 
 def _row(case, backend, resolution, status="ok", error=None, **quantities):

@@ -1,6 +1,6 @@
 """Start-up plane Poiseuille (Morris, Fox & Zhu 1997) with the ISPH solver, 2D and 3D.
 
-The reference is the series solution of REFERENCES.md, written out here rather than
+The reference is the series solution of docs/reference-facts.md, written out here rather than
 taken from reference.analytic so that sph/ is tested on its own.
 """
 

@@ -1,6 +1,6 @@
 """Taylor-Green vortex (2D, periodic, Re = 100): kinetic energy against exp(-16 pi^2 t / Re).
 
-The issue asks for the energy decay up to t = 2, stable (PySPH 1.0b2's ISPH without shifting
+docs/targets.md asks for the energy decay up to t = 2, stable (PySPH 1.0b2's ISPH without shifting
 blew up at t = 0.65, nx = 50). Measured (KE over the exact decay at t = 0.5 / 1 / 2, see
 SPHParameters.pressure_gradient):
 

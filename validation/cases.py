@@ -53,6 +53,9 @@ WATER_DENSITY = 1000.0  # kg m^-3
 
 SIMPLE_CUBIC_CLOSE_PACKING = math.pi / 6.0  # spheres touching in a cubic cell
 SQUARE_CLOSE_PACKING = math.pi / 4.0  # cylinders touching in a square cell
+#: D/d_p of the beds the whole pipeline runs: the range of the packing generator
+#: (validation.beds.packing.random_packing), the seed's 5.2-15.1 inside it.
+PACKED_BED_DIAMETER_RATIO_RANGE = (3.0, 20.0)
 
 
 def param(
@@ -460,11 +463,13 @@ class PackedBed(Case):
     diameter_ratio: float = param(
         10.4,
         unit="1",
-        low=2.0,
-        high=50.0,
+        low=PACKED_BED_DIAMETER_RATIO_RANGE[0],
+        high=PACKED_BED_DIAMETER_RATIO_RANGE[1],
         low_inclusive=True,
+        high_inclusive=True,
         description="bed-to-particle diameter ratio D/d_p",
-        range_note="D/d_p >= 2 so that a sphere fits across the tube; <= 50 keeps a cell tractable",
+        range_note="the packing generator's range (validation.beds.packing.random_packing), the seed's 5.2-15.1 "
+                   "inside it",
     )
     bed_diameter: float = param(200e-6, unit="m", low=0.0, high=1.0, description="inner diameter D of the tube")
     length_in_particle_diameters: float = param(

@@ -120,13 +120,29 @@ def _run(args: argparse.Namespace) -> int:
         print(f"error: {case.cli_name} with {backend.name} failed: {type(error).__name__}: {error}", file=sys.stderr)
         return 1
     record = {"case": case.cli_name, "backend": backend.name, "resolution": resolution,
-              "parameters": case.parameters(), **quantities, "reference": _references(case)}
+              "parameters": case.parameters(), **quantities, "reference": _references(case),
+              "units": _units(quantities)}
     if args.json:
         print(json.dumps(_json_safe(record), sort_keys=False))
     else:
+        units = record.pop("units")
         for key, value in record.items():
-            print(f"{key:<24} {value}")
+            unit = f" [{units[key]}]" if units.get(key) not in (None, "", "1") else ""
+            print(f"{key:<24} {value}{unit}")
     return 0
+
+
+def _units(quantities: dict[str, Any]) -> dict[str, str | None]:
+    """The unit of each quantity of a record (None where undocumented)."""
+    from validation.quantities import describe_column
+
+    units: dict[str, str | None] = {}
+    for key in quantities:
+        try:
+            units[key] = describe_column(key).unit
+        except KeyError:
+            units[key] = None
+    return units
 
 
 def _references(case: Any) -> dict[str, Any]:
@@ -140,6 +156,7 @@ def _references(case: Any) -> dict[str, Any]:
 
 def _campaign(args: argparse.Namespace) -> int:
     from validation.campaign import campaign_executor, run_campaign
+    from validation.quantities import data_dictionary
     from validation.study.tiers import tier_specs
 
     try:
@@ -149,8 +166,11 @@ def _campaign(args: argparse.Namespace) -> int:
     with campaign_executor(args.scheduler, args.workers) as executor:
         table = run_campaign(specs, executor=executor, cache_dir=args.cache)
     table.to_csv(args.out, index=False)
+    dictionary = _dictionary_path(args.out)
+    data_dictionary(table.columns).to_csv(dictionary, index=False)
     counts = table["status"].value_counts().to_dict()
-    print(f"{len(table)} runs ({', '.join(f'{n} {s}' for s, n in counts.items())}) -> {args.out}")
+    print(f"{len(table)} runs ({', '.join(f'{n} {s}' for s, n in counts.items())}) -> {args.out} "
+          f"(units and meanings: {dictionary})")
     return 0
 
 
@@ -166,3 +186,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except UsageError as error:
         print(f"error: {error}", file=sys.stderr)
         return 2
+
+
+def _dictionary_path(out: str) -> str:
+    """``results.csv`` -> ``results.columns.csv``: the data dictionary written beside a table."""
+    stem, dot, suffix = out.rpartition(".")
+    return f"{stem}.columns.{suffix}" if dot and "/" not in suffix else f"{out}.columns.csv"

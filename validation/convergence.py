@@ -374,7 +374,7 @@ class ConvergenceStudy:
 
     @property
     def resolutions(self) -> tuple[float, ...]:
-        """The grid spacings :math:`h`, finest first (the tracker's name for :attr:`spacings`).
+        """The grid spacings :math:`h`, finest first (an alias of :attr:`spacings`).
 
         Spacings, not counts: see :func:`spacing_from_counts`.
         """

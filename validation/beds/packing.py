@@ -59,6 +59,7 @@ import pandas as pd
 from scipy.spatial import cKDTree
 
 from validation.beds.porosity import mean_porosity_foumeny
+from validation.cases import PACKED_BED_DIAMETER_RATIO_RANGE
 
 __all__ = [
     "Packing",
@@ -345,8 +346,9 @@ def random_packing(
     """
     import spheropack  # imported here: only this function needs it
 
-    if not (math.isfinite(d_ratio) and 3.0 <= d_ratio <= 20.0):
-        raise ValueError(f"d_ratio must be in [3, 20], got {d_ratio}")
+    low, high = PACKED_BED_DIAMETER_RATIO_RANGE
+    if not (math.isfinite(d_ratio) and low <= d_ratio <= high):
+        raise ValueError(f"d_ratio must be in [{low:g}, {high:g}], got {d_ratio}")
     if not (math.isfinite(particle_diameter) and particle_diameter > 0):
         raise ValueError(f"particle_diameter must be positive [m], got {particle_diameter}")
     if not (math.isfinite(length) and length > particle_diameter):

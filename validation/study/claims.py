@@ -41,7 +41,7 @@ def claim_fem_sphere_drag(table: pd.DataFrame) -> Claim:
         table, "fem-sphere-array-K",
         "FEM drag K of a sphere in the seed's periodic cell (c = pi/48) matches the periodic-array value",
         SEED_SPHERE, "fem", "K", "K_periodic", 1e-3,
-        "tracker: FEM converged to about 0.1 %; REFERENCES.md: the series is good to ~0.1 % at c <= 0.125")
+        "docs/targets.md: FEM converged to about 0.1 % (0.06 % measured at 20 elements across); docs/reference-facts.md: the series is good to ~0.1 % at c <= 0.125")
 
 
 def claim_sph_sphere_drag(table: pd.DataFrame) -> Claim:
@@ -77,7 +77,7 @@ def claim_sph_drag_follows_periodic_array(table: pd.DataFrame) -> Claim:
     """Which reference the SPH C_d of the seed's Figure 3 follows: the periodic array or Clift."""
     name = "sph-drag-follows-periodic-array"
     statement = ("Over the seed's Re sweep the SPH C_d of the periodic cell is closer to the periodic-array value "
-                 "than to Clift's isolated-sphere correlation (REFERENCES.md: the seed's comparison mixes them)")
+                 "than to Clift's isolated-sphere correlation (docs/reference-facts.md: the seed's comparison mixes them)")
     source = "the measured ratio of the mean relative distances to Clift and to the periodic array must exceed 1"
     rows = table[(table["backend"] == "sph") & (table["case"] == "sphere-array") & (table["status"] == "ok")] \
         if not table.empty and "case" in table else table
@@ -103,18 +103,17 @@ def claim_sph_sphere_order(table: pd.DataFrame) -> Claim:
     return convergence_claim(
         table, "sph-sphere-array-order", "SPH drag K converges to the periodic-array value at order >= 1",
         SEED_SPHERE, "sph", "K", "K_periodic", 1.0, 0.0,
-        "first order is the least a consistent SPH discretisation with corrected kernels should give "
-        "(suite's target, DESIGN.md)")
+        "docs/targets.md: first order, the least the suite requires of a consistent scheme")
 
 
 def claim_sph_poiseuille_order(table: pd.DataFrame) -> Claim:
     return convergence_claim(
         table, "sph-plane-poiseuille-order", "SPH start-up Poiseuille flow rate converges to the Morris series at order >= 1",
         PlanePoiseuille(), "sph", "flow_rate", "flow_rate", 1.0, 0.0,
-        "suite's target, DESIGN.md: 'SPH converges to the Morris series at order >= 1'")
+        "docs/targets.md: first order, the least the suite requires of a consistent scheme")
 
 
-_FEM_CHANNEL_TOLERANCE = (1e-3, "tracker: FEM converged to about 0.1 %")
+_FEM_CHANNEL_TOLERANCE = (1e-3, "docs/targets.md: FEM converged to about 0.1 % (duct, pipe within 1.1e-4 at 4)")
 
 
 def claim_fem_poiseuille_flow_rate(table: pd.DataFrame) -> Claim:
@@ -141,7 +140,7 @@ def _cylinder_claim(solid_fraction: float) -> Callable[[pd.DataFrame], Claim]:
             table, f"fem-cylinder-array-c{solid_fraction:g}",
             f"FEM drag F/(mu U) of a square array of cylinders at c = {solid_fraction:g} matches Sangani & Acrivos",
             CylinderArray(solid_fraction=solid_fraction), "fem", "F_over_mu_U", "F_over_mu_U",
-            2e-3, "tracker: within 0.2 % of Sangani & Acrivos' (1982) table")
+            2e-3, "docs/targets.md: FEM within 0.2 % of Sangani & Acrivos' (1982) table (0.02 % measured at 32)")
 
     claim.__name__ = f"claim_fem_cylinder_array_c{solid_fraction:g}"
     return claim
@@ -158,8 +157,8 @@ def _taylor_green_errors(table: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFram
 def claim_sph_taylor_green_stable(table: pd.DataFrame) -> Claim:
     name = "sph-taylor-green-stable"
     statement = "SPH (shifting, non-negative pressure) runs the Taylor-Green vortex to t = 2 without blowing up"
-    source = ("tracker: stable to t = 2 (PySPH 1.0b2's ISPH without shifting blew up at t = 0.65, nx = 50); "
-              "the time reached must be the end time to one time step")
+    source = ("docs/targets.md: stable to t = 2 (PySPH 1.0b2's ISPH without shifting blew up at t = 0.65, "
+              "nx = 50); the time reached must be the end time to one time step")
     rows, ok = _taylor_green_errors(table)
     if ok.empty:
         return missing(name, statement, 0.0, source, why_missing(rows, "sph", "taylor-green"))
@@ -175,7 +174,7 @@ def claim_sph_taylor_green_decay(table: pd.DataFrame) -> Claim:
     name = "sph-taylor-green-decay-rate"
     statement = "SPH decays the Taylor-Green vortex at the exact rate -8 pi^2 / Re"
     tolerance = 0.05
-    source = "suite's target for a verification-grade solver at nx = 100: 5 % on the decay rate"
+    source = "docs/targets.md: 5 % on the decay rate at nx = 100 (the seed's Fig. 3 accuracy)"
     rows, ok = _taylor_green_errors(table)
     if ok.empty:
         return missing(name, statement, tolerance, source, why_missing(rows, "sph", "taylor-green"))
@@ -299,7 +298,7 @@ def claim_bed_ergun_large_ratio(table: pd.DataFrame) -> Claim:
                         f" ({len(ok)} of {len(beds)} ok)")
     ratios = ok["permeability"].astype(float) / ok["ergun_permeability"].astype(float)
     # what the study bed says about these runs: its SPH k is within 5 % of the FEM's only
-    # from d_p ~ 15 h (validation.adapters.sph_bed, "Resolution")
+    # from d_p ~ 15 h (docs/2026-12-13-sph-bed-runs.md, "Resolution")
     spans = ok["resolution"].astype(float) / (ok["param_diameter_ratio"].astype(float)
                                               * BED_SPH_PARAMETERS["h_over_spacing"])  # d_p / h
     return judge(name, statement, float(ratios.mean()), 1.0, tolerance, source,
@@ -365,7 +364,7 @@ def _half_unit_of_last_digit(value: float) -> float:
 
 
 def _zick_homsy_claim(solid_fraction: float, K_table: float) -> Callable[[pd.DataFrame], Claim]:
-    # Tracker: FEM within 0.2 % of Zick & Homsy; but no tighter than the table's own rounding.
+    # docs/targets.md: FEM within 0.2 % of Zick & Homsy; but no tighter than the table's own rounding.
     # (The tuple drops trailing zeros, 2.810 -> 2.81, so the rounding bound is conservative there.)
     tolerance = max(2e-3, _half_unit_of_last_digit(K_table) / K_table)
 
@@ -374,7 +373,8 @@ def _zick_homsy_claim(solid_fraction: float, K_table: float) -> Callable[[pd.Dat
         rows, best = finest_ok(table, case, "fem", "K")
         name = f"fem-sphere-array-c{solid_fraction:g}"
         statement = f"FEM drag K of a simple cubic array at c = {solid_fraction:g} matches Zick & Homsy's table"
-        source = "tracker: within 0.2 % of Zick & Homsy (1982), or half a unit of the table's last digit if larger"
+        source = ("docs/targets.md: within 0.2 % of Zick & Homsy (1982), or half a unit of the table's last "
+                  "digit if larger")
         if best is None:
             return missing(name, statement, tolerance, source, why_missing(rows, "fem", case.cli_name))
         return judge(name, statement, float(best["K"]), K_table, tolerance, source,
