@@ -21,8 +21,10 @@ from validation.cases import Case
 __all__ = [
     "BACKENDS",
     "Backend",
+    "accuracy",
     "builtin_backends",
     "get_backend",
+    "seed_resolution",
     "supports",
     "unavailable_reason",
 ]
@@ -53,6 +55,20 @@ def supports(backend: Backend, case: Case | type[Case]) -> bool:
     """Whether ``backend`` declares that it can run ``case`` (an instance or a class)."""
     case_class = case if isinstance(case, type) else type(case)
     return case_class in backend.cases
+
+
+def accuracy(backend: Backend, case: Case, resolution: float) -> dict[str, Any]:
+    """What a run's accuracy rests on (:func:`validation.resolution.accuracy_record`), where the backend says."""
+    check = getattr(backend, "accuracy", None)
+    if callable(check):
+        return check(case, resolution)
+    return {"resolved": None, "resolved_source": f"backend {backend.name!r} declares no resolution threshold"}
+
+
+def seed_resolution(backend: Backend, case: Case) -> float | None:
+    """The seed paper's resolution of ``case`` on ``backend``, or None where it has none."""
+    check = getattr(backend, "seed_resolution", None)
+    return check(case) if callable(check) else None
 
 
 def unavailable_reason(backend: Backend) -> str | None:

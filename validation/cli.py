@@ -45,8 +45,9 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--backend", required=True, help="sph or fem")
     run.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
                      help="set a case parameter (SI units); repeatable")
-    run.add_argument("--resolution", type=float, default=None,
-                     help="backend resolution (default: the backend's own)")
+    run.add_argument("--resolution", default=None,
+                     help="backend resolution: a number, or 'seed' for the seed paper's (default: the "
+                          "resolution the suite has measured to resolve the case, see `list`)")
     run.add_argument("--json", action="store_true", help="print one JSON record")
 
     campaign = commands.add_parser("campaign", help="run a tier of the campaign through the cache")
@@ -88,12 +89,29 @@ def _list() -> int:
         backends = [b for b, backend in BACKENDS.items() if supports(backend, cls)]
         print(f"{name}  ({cls.__name__}; backends: {', '.join(backends) or 'none yet'})")
         print(f"    quantities: {', '.join(cls.quantities)}")
+        for backend_name in backends:
+            print(f"    default resolution, {backend_name}: {_default_note(BACKENDS[backend_name], cls())}")
         for info in parameter_info(cls):
             default = repr(info.default) if info.type is str else f"{info.default:.6g}"
             unit = f"[{info.unit or '-'}]"
             print(f"    {info.name:<29} {unit:<11} {info.range_text():<44} default {default}")
             print(f"    {'':<29} {info.description}")
     return 0
+
+
+def _default_note(backend: Any, case: Any) -> str:
+    """The backend's default resolution for ``case`` and why (the threshold it reaches, or none)."""
+    from validation.backends import accuracy, seed_resolution
+
+    resolution = backend.default_resolution(case)
+    fields = accuracy(backend, case, resolution)
+    seed = seed_resolution(backend, case)
+    seed_text = f"; the seed's: {seed:g} (--resolution seed)" if seed is not None else ""
+    if fields.get("resolved") is None:
+        return f"{resolution:g} (no resolution study: not known to be resolved){seed_text}"
+    measure = next(k for k in fields if not k.startswith("resolved"))
+    return (f"{resolution:g} ({measure} >= {fields['resolved_threshold']:g} for the default case: within "
+            f"{fields['resolved_accuracy']}; {fields['resolved_source']}){seed_text}")
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -107,18 +125,17 @@ def _run(args: argparse.Namespace) -> int:
         raise UsageError(str(error)) from None
     if not supports(backend, case):
         raise UsageError(f"backend {backend.name!r} does not run case {case.cli_name!r}")
-    if args.resolution is not None and not (math.isfinite(args.resolution) and args.resolution > 0):
-        raise UsageError(f"--resolution must be a positive number, got {args.resolution!r}")
+    resolution = _resolution(args.resolution, backend, case)
     reason = unavailable_reason(backend)
     if reason:
         print(f"error: backend {backend.name!r} is not available: {reason}", file=sys.stderr)
         return 1
-    resolution = args.resolution if args.resolution is not None else backend.default_resolution(case)
     try:
         quantities = backend.run(case, resolution)
     except Exception as error:
         print(f"error: {case.cli_name} with {backend.name} failed: {type(error).__name__}: {error}", file=sys.stderr)
         return 1
+    _warn_if_not_resolved(backend, case, resolution)
     record = {"case": case.cli_name, "backend": backend.name, "resolution": resolution,
               "parameters": case.parameters(), **quantities, "reference": _references(case),
               "units": _units(quantities)}
@@ -143,6 +160,43 @@ def _units(quantities: dict[str, Any]) -> dict[str, str | None]:
         except KeyError:
             units[key] = None
     return units
+
+
+def _resolution(text: str | None, backend: Any, case: Any) -> float:
+    """The resolution asked for: a positive number, ``seed``, or None for the backend's default."""
+    from validation.backends import seed_resolution
+
+    if text is None:
+        return float(backend.default_resolution(case))
+    if text.strip().lower() == "seed":
+        seed = seed_resolution(backend, case)
+        if seed is None:
+            raise UsageError(f"--resolution seed: the seed paper ran no {case.cli_name} with {backend.name}; "
+                             f"give a number")
+        return float(seed)
+    try:
+        value = float(text)
+    except ValueError:
+        raise UsageError(f"--resolution must be a positive number or 'seed', got {text!r}") from None
+    if not (math.isfinite(value) and value > 0):
+        raise UsageError(f"--resolution must be a positive number or 'seed', got {text!r}")
+    return value
+
+
+def _warn_if_not_resolved(backend: Any, case: Any, resolution: float) -> None:
+    """One line on stderr when the suite has measured that this resolution does not resolve the case."""
+    from validation.backends import accuracy
+
+    fields = accuracy(backend, case, resolution)
+    if fields.get("resolved") is False:
+        measure = next((k for k in fields if not k.startswith("resolved")), "measure")
+        print(f"note: {backend.name} at {resolution:g} is not resolved for this {case.cli_name} "
+              f"({measure} = {fields[measure]:.3g} < {fields['resolved_threshold']:g}, where the answer is within "
+              f"{fields['resolved_accuracy']}: {fields['resolved_source']}); --resolution "
+              f"{fields['resolved_resolution']:g} would be", file=sys.stderr)
+    elif fields.get("resolved") is None:
+        print(f"note: {fields.get('resolved_source')} ({backend.name}, {case.cli_name}): whether "
+              f"{resolution:g} resolves it is not known", file=sys.stderr)
 
 
 def _references(case: Any) -> dict[str, Any]:

@@ -74,6 +74,17 @@ QUANTITIES: dict[str, Quantity] = {
     "steady": _Q("", "whether the run met its steady-state criterion"),
     "simulated_time": _Q("s", "physical time reached"),
     "h_over_spacing": _Q("1", "SPH smoothing length over particle spacing"),
+    # what a run's accuracy rests on (validation.resolution)
+    "resolved": _Q("", "whether the resolution reaches the threshold measured for this case and backend"),
+    "resolved_threshold": _Q("1", "the measure from which the backend was found within resolved_accuracy"),
+    "resolved_resolution": _Q("1", "the resolution that reaches resolved_threshold for this case"),
+    "resolved_accuracy": _Q("", "the accuracy measured at resolved_threshold"),
+    "resolved_source": _Q("", "where the threshold was measured (claim, study, document)"),
+    "sphere_diameter_over_h": _Q("1", "sphere diameter over the SPH smoothing length"),
+    "d_p_over_h": _Q("1", "particle diameter over the SPH smoothing length"),
+    "particles_across": _Q("1", "SPH particles across the case's length scale"),
+    "elements_across": _Q("1", "FEM elements across the case's length scale"),
+    "elements_per_particle_diameter": _Q("1", "FEM elements per particle diameter (largest edge d_p / this)"),
     # packed beds
     "porosity": _Q("1", "exact porosity of the packing (fluid fraction of the tube slice)"),
     "sph_porosity": _Q("1", "sum of SPH particle volumes over the tube volume"),

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -14,6 +13,7 @@ from validation.beds.correlations import bed_correlations
 from validation.beds.geometry import SEED_PACKING_RESOLUTION, bed_packing
 from validation.beds.packing import packing_from_csv
 from validation.cases import Case, CylinderArray, PackedBed, Pipe, PlanePoiseuille, RectangularDuct, SphereArray
+from validation.resolution import Resolution, Runner
 
 __all__ = ["FEMBackend", "RUNNERS", "fem_bed_packing", "fem_packed_bed"]
 
@@ -204,21 +204,39 @@ def _fem_packed_bed(fem: Any, case: PackedBed, mesh_size: float) -> dict[str, An
     return fem_packed_bed(case, mesh_size, fem=fem)
 
 
-#: The runner (``(reference, case, mesh_size) -> record``) and the default resolution of each
-#: case this backend runs: the one table the backend's ``cases`` come from. Defaults
-#: "converged to about 0.1 %", measured on this machine (2 cores): the c = pi/48 sphere cell
-#: at 20 gives K = 2.84355, 0.06 % above the Zick & Homsy interpolation 2.84182 (16: 0.11 %),
-#: in 37 s; the cylinder array at 32 is within 0.02 % of Sangani & Acrivos (c = 0.05 ... 0.2);
-#: P2 velocity is exact for the plane channel; duct and pipe flow rates are within 1.1e-4 at 4.
-#: The bed at 5 elements per d_p (h = 0.2 d_p): 78k elements, 115 s and 3.4 GB at D/dp = 5.2
-#: (k against the mesh size and the shrink: ``docs/2026-12-13-fem-bed.md``).
-RUNNERS: dict[type, tuple[Callable[[Any, Any, float], dict[str, Any]], float]] = {
-    SphereArray: (_fem_sphere_array, 20.0),
-    CylinderArray: (_fem_cylinder_array, 32.0),
-    PlanePoiseuille: (_fem_plane_poiseuille, 8.0),
-    RectangularDuct: (_fem_duct, 4.0),
-    Pipe: (_fem_pipe, 4.0),
-    PackedBed: (_fem_packed_bed, 5.0),
+def _across(case: Case) -> float:
+    return 1.0
+
+
+#: How each case runs on this backend (``(reference, case, mesh_size) -> record``) and from
+#: which resolution it is resolved: the one table the backend's ``cases`` and defaults come
+#: from. Measured on this machine (docs/targets.md): the c = pi/48 sphere cell at 20 gives
+#: K = 2.84355, 0.06 % above the Zick & Homsy interpolation 2.84182 (16: 0.11 %), in 37 s;
+#: the cylinder array at 32 is within 0.02 % of Sangani & Acrivos (c = 0.05 ... 0.2); P2
+#: velocity is exact for the plane channel; duct and pipe flow rates are within 1.1e-4 at
+#: 4. The bed at 5 elements per d_p (h = 0.2 d_p): 78k elements, 115 s and 3.4 GB at
+#: D/dp = 5.2 (docs/2026-12-13-fem-bed.md).
+RUNNERS: dict[type, Runner] = {
+    SphereArray: Runner(_fem_sphere_array, Resolution(
+        "elements_across", _across, 20.0, "0.1 % of Zick & Homsy's K",
+        "docs/targets.md: 0.06 % at 20 elements across the c = pi/48 cell (claim fem-sphere-array-K)")),
+    CylinderArray: Runner(_fem_cylinder_array, Resolution(
+        "elements_across", _across, 32.0, "0.2 % of Sangani & Acrivos' F/(mu U)",
+        "docs/targets.md: within 0.02 % at 32 for c = 0.05-0.2 (claims fem-cylinder-array-c*)")),
+    PlanePoiseuille: Runner(_fem_plane_poiseuille, Resolution(
+        "elements_across", _across, 8.0, "exact to round-off (P2 velocity holds the parabola)",
+        "claim fem-plane-poiseuille-flow-rate, at 8 elements across")),
+    RectangularDuct: Runner(_fem_duct, Resolution(
+        "elements_across", _across, 4.0, "1.1e-4 of the flow rate",
+        "docs/targets.md: within 1.1e-4 of White's series at 4 (claim fem-duct-flow-rate)")),
+    Pipe: Runner(_fem_pipe, Resolution(
+        "elements_across", _across, 4.0, "1.1e-4 of the flow rate",
+        "docs/targets.md: within 1.1e-4 of Hagen-Poiseuille at 4 (claim fem-pipe-flow-rate)")),
+    PackedBed: Runner(_fem_packed_bed, Resolution(
+        "elements_per_particle_diameter", _across, 5.0,
+        "1 % of k on the finest mesh that fits (6 per d_p: +0.8 %; the 1 % sphere shrink adds about +11 %)",
+        "the bed study's FEM at 3-6 elements per d_p (validation.study.instances.BED_STUDY) and "
+        "docs/2026-12-13-fem-bed.md: no asymptotic range in the mesh")),
 }
 
 
@@ -244,7 +262,15 @@ class FEMBackend:
     cases: frozenset[type] = frozenset(RUNNERS)
 
     def default_resolution(self, case: Case) -> float:
-        return RUNNERS[type(case)][1]
+        return RUNNERS[type(case)].default_resolution(case)
+
+    def seed_resolution(self, case: Case) -> float | None:
+        """The seed ran no FEM: None."""
+        return None
+
+    def accuracy(self, case: Case, resolution: float) -> dict[str, Any]:
+        """Whether ``resolution`` resolves ``case`` here, and by what measure."""
+        return RUNNERS[type(case)].accuracy(case, resolution)
 
     def unavailable_reason(self) -> str | None:
         return missing_modules("reference")
@@ -258,6 +284,6 @@ class FEMBackend:
 
         start = time.perf_counter()
         # mesh_size = 1 / resolution of each case's length scale (d_p for the packed bed)
-        record = RUNNERS[type(case)][0](fem, case, 1.0 / resolution)
+        record = RUNNERS[type(case)].run(fem, case, 1.0 / resolution)
         record.setdefault("wall_time_s", time.perf_counter() - start)
-        return record
+        return {**record, **self.accuracy(case, resolution)}

@@ -14,13 +14,13 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
 from validation.adapters.availability import missing_modules
-from validation.adapters.sph_bed import STEADY_TOLERANCE, run_packed_bed
+from validation.adapters.sph_bed import BED_SPH_PARAMETERS, STEADY_TOLERANCE, run_packed_bed
+from validation.resolution import Resolution, Runner
 from validation.beds.geometry import SEED_PACKING_RESOLUTION
 from validation.cases import Case, CylinderArray, PackedBed, Pipe, PlanePoiseuille, SphereArray, TaylorGreen
 
@@ -216,15 +216,42 @@ def run_taylor_green(case: TaylorGreen, resolution: float) -> dict[str, Any]:
     }
 
 
-#: The runner and the default resolution (particles across the length scale) of each case
-#: this backend runs: the one table the backend's ``cases`` come from.
-RUNNERS: dict[type, tuple[Callable[[Any, float], dict[str, Any]], float]] = {
-    SphereArray: (run_sphere_array, 32.0),  # the seed's L0 = 6.25 um in a 200 um cell (Table 1)
-    CylinderArray: (run_cylinder_array, 40.0),
-    PlanePoiseuille: (run_plane_poiseuille, 32.0),
-    Pipe: (run_pipe, 16.0),
-    TaylorGreen: (run_taylor_green, 50.0),
-    PackedBed: (run_packed_bed, SEED_PACKING_RESOLUTION),
+def _h_over_spacing() -> float:
+    # the solver's default smoothing length, which every case but the bed runs with
+    from sph.parameters import SPHParameters
+
+    return SPHParameters(particle_spacing=1.0).h_over_spacing
+
+
+#: The seed's resolution of its two cases: L0 = 6.25 um in the 200 um cell (Table 1) and
+#: across the 200 um tube (Table 2), the lattice its bed slices are rounded to.
+SEED_RESOLUTION = SEED_PACKING_RESOLUTION
+
+#: How each case runs on this backend, when a run is resolved and what the seed used:
+#: the one table the backend's ``cases`` and default resolutions come from.
+RUNNERS: dict[type, Runner] = {
+    SphereArray: Runner(
+        run_sphere_array,
+        Resolution("sphere_diameter_over_h", lambda case: case.sphere_diameter / case.cell_length / _h_over_spacing(),
+                   10.6, "5 % of the periodic-array K (Zick & Homsy)",
+                   "claim sph-sphere-array-K (paper tier): within 5 % at the seed's 32 across, d = 10.7 h"),
+        seed_resolution=SEED_RESOLUTION),
+    CylinderArray: Runner(run_cylinder_array, fallback_resolution=40.0),
+    PlanePoiseuille: Runner(run_plane_poiseuille, fallback_resolution=32.0),
+    Pipe: Runner(run_pipe, fallback_resolution=16.0),
+    TaylorGreen: Runner(
+        run_taylor_green,
+        Resolution("particles_across", lambda case: 1.0, 100.0, "5 % on the decay rate",
+                   "claim sph-taylor-green-decay-rate (paper tier): within 5 % at 100 across"),
+        fallback_resolution=50.0),
+    PackedBed: Runner(
+        run_packed_bed,
+        Resolution("d_p_over_h", lambda case: 1.0 / (case.diameter_ratio * BED_SPH_PARAMETERS["h_over_spacing"]),
+                   15.38, "5 % of the FEM permeability on the same packing",
+                   "the bed resolution study (validation.study.instances.BED_STUDY, claim sph-bed-k-vs-fem): "
+                   "within 5 % of the FEM from 80 across D at D/dp = 5.2, d_p = 15.4 h "
+                   "(docs/2026-12-13-sph-bed-runs.md, 'Resolution')"),
+        seed_resolution=SEED_RESOLUTION),
 }
 
 
@@ -232,16 +259,27 @@ class SPHBackend:
     """Adapter of the ISPH solver of ``sph/``.
 
     Resolution: particles across the characteristic length of the case (cell side,
-    channel height, pipe diameter, Taylor-Green box side, bed diameter). The seed's
-    resolution is L0 = 6.25 um in a 200 um cell, i.e. 32 particles across the cell
-    (Navvab Kashani et al., Table 1); channels default to the same 32 across.
+    channel height, pipe diameter, Taylor-Green box side, bed diameter). The default is
+    the resolution from which the suite has measured the answer to be within its stated
+    accuracy (:data:`RUNNERS`; for a bed it depends on D/d_p: d_p must span 15.4
+    smoothing lengths); the seed's, L0 = 6.25 um in a 200 um cell or tube (32 across;
+    Navvab Kashani et al., Tables 1-2), is :meth:`seed_resolution`. Every record says
+    whether its run is resolved (:func:`validation.resolution.accuracy_record`).
     """
 
     name = "sph"
     cases: frozenset[type] = frozenset(RUNNERS)
 
     def default_resolution(self, case: Case) -> float:
-        return RUNNERS[type(case)][1]
+        return RUNNERS[type(case)].default_resolution(case)
+
+    def seed_resolution(self, case: Case) -> float | None:
+        """The seed paper's resolution of ``case``, or None where it ran no such case."""
+        return RUNNERS[type(case)].seed_resolution
+
+    def accuracy(self, case: Case, resolution: float) -> dict[str, Any]:
+        """Whether ``resolution`` resolves ``case`` here, and by what measure."""
+        return RUNNERS[type(case)].accuracy(case, resolution)
 
     def unavailable_reason(self) -> str | None:
         return missing_modules("sph", "sph.setups")
@@ -251,4 +289,4 @@ class SPHBackend:
             raise ValueError(f"the sph backend does not run case {case.cli_name!r}")
         if not resolution >= 4:
             raise ValueError(f"resolution must be >= 4 particles across, got {resolution!r}")
-        return RUNNERS[type(case)][0](case, resolution)
+        return {**RUNNERS[type(case)].run(case, resolution), **self.accuracy(case, resolution)}

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 
+from validation.adapters.sph import RUNNERS as SPH_RUNNERS
 from validation.cases import PackedBed, SphereArray
 
 __all__ = [
@@ -35,9 +36,9 @@ __all__ = [
 #: The seed's Table 1 cell: a sphere of d = 100 um in a periodic 200 um cube, c = pi/48, at Re = 0.01.
 SEED_SPHERE = SphereArray(solid_fraction=math.pi / 48.0, re=0.01)
 #: Particles across the 200 um cell at the seed's L0 = 6.25 um (Table 1).
-SEED_SPH_RESOLUTION = 32.0
+SEED_SPH_RESOLUTION = SPH_RUNNERS[SphereArray].seed_resolution
 #: Particles across the bed diameter D = 200 um at the seed's L0 = 6.25 um (Table 2).
-SEED_BED_RESOLUTION = 32.0
+SEED_BED_RESOLUTION = SPH_RUNNERS[PackedBed].seed_resolution
 
 #: Square arrays of cylinders of the quick tier (dilute to moderately dense).
 CYLINDER_FRACTIONS = (0.05, 0.1, 0.2)
