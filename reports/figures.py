@@ -21,6 +21,7 @@ from matplotlib.figure import Figure  # noqa: E402
 from validation.cases import CASES, SphereArray  # noqa: E402
 from validation.claims import observed_order  # noqa: E402
 from validation.references import reference_values  # noqa: E402
+from validation.study.instances import SEED_SPHERE  # noqa: E402
 
 __all__ = [
     "REFERENCE_KEYS",
@@ -144,7 +145,7 @@ def drag_coefficient_figure(table: pd.DataFrame, re_range: tuple[float, float] =
     from validation import drag
     from validation.references import drag_coefficient_from_K
 
-    seed = SphereArray()
+    seed = SEED_SPHERE
     re = np.geomspace(*re_range, 200)
     fig = Figure(figsize=(6.0, 4.5), layout="constrained")
     ax = fig.add_subplot()
