@@ -20,7 +20,7 @@ from .neighbours import minimum_image
 
 
 @njit(cache=True, inline="always")
-def _pair(x, i, j, box_length, periodic):
+def pair_separation(x, i, j, box_length, periodic):
     """x_i - x_j (minimum image) as three components, unused ones zero, and its square.
 
     Unrolled over the axes rather than looping over ``dim``: the loop and its scratch
@@ -38,7 +38,7 @@ def _pair(x, i, j, box_length, periodic):
 
 
 @njit(cache=True, inline="always")
-def _grad_factor(kernel, r, inv_h, sigma_h, dim):
+def kernel_gradient_factor(kernel, r, inv_h, sigma_h, dim):
     """(dW/dr) / r, so that grad_i W_ij = factor * (x_i - x_j); sigma_h = sigma / h.
 
     Zero for r = 0 (dW/dr vanishes there; the guard keeps 0/0 out) and beyond the support.
@@ -123,7 +123,7 @@ def density_summation(n_fluid, x, mass, ptr, idx, bounds, box_length, periodic, 
             s = 0.0
             for p in range(ptr[i], ptr[i + 1]):
                 j = idx[p]
-                _, _, _, r2 = _pair(x, i, j, box_length, periodic)
+                _, _, _, r2 = pair_separation(x, i, j, box_length, periodic)
                 w = kernel_shape(kernel, np.sqrt(r2) * inv_h, dim)
                 s += mass[j] * w
                 if j < n_fluid:
@@ -152,8 +152,8 @@ def velocity_gradient(n_fluid, x, v, mass, rho, indptr, indices, box_length, per
         d = np.empty(3)
         for p in range(indptr[i], indptr[i + 1]):
             j = indices[p]
-            d[0], d[1], d[2], r2 = _pair(x, i, j, box_length, periodic)
-            f = mass[j] / rho[j] * _grad_factor(kernel, np.sqrt(r2), inv_h, sigma_h, dim)
+            d[0], d[1], d[2], r2 = pair_separation(x, i, j, box_length, periodic)
+            f = mass[j] / rho[j] * kernel_gradient_factor(kernel, np.sqrt(r2), inv_h, sigma_h, dim)
             for a in range(dim):
                 fv = f * (v[i, a] - v[j, a])
                 for b in range(dim):
@@ -174,8 +174,8 @@ def stress_divergence(n_fluid, x, tau, mass, rho, indptr, indices, box_length, p
         ri = 1.0 / (rho[i] * rho[i])
         for p in range(indptr[i], indptr[i + 1]):
             j = indices[p]
-            d[0], d[1], d[2], r2 = _pair(x, i, j, box_length, periodic)
-            f = mass[j] * _grad_factor(kernel, np.sqrt(r2), inv_h, sigma_h, dim)
+            d[0], d[1], d[2], r2 = pair_separation(x, i, j, box_length, periodic)
+            f = mass[j] * kernel_gradient_factor(kernel, np.sqrt(r2), inv_h, sigma_h, dim)
             rj = 1.0 / (rho[j] * rho[j])
             for a in range(dim):
                 s = 0.0
@@ -202,10 +202,10 @@ def morris_viscous_acceleration(n_fluid, x, v, mass, rho, ptr, idx, bounds, box_
         for i in range(bounds[c], bounds[c + 1]):
             for p in range(ptr[i], ptr[i + 1]):
                 j = idx[p]
-                _, _, _, r2 = _pair(x, i, j, box_length, periodic)
+                _, _, _, r2 = pair_separation(x, i, j, box_length, periodic)
                 # r_ij . grad_i W = r dW/dr; the pair factor is symmetric in i and j
-                k = 2.0 * viscosity * r2 * _grad_factor(kernel, np.sqrt(r2), inv_h, sigma_h,
-                                                        dim)
+                k = 2.0 * viscosity * r2 * kernel_gradient_factor(kernel, np.sqrt(r2), inv_h,
+                                                                  sigma_h, dim)
                 k /= rho[i] * rho[j] * (r2 + eta2)
                 kj = mass[j] * k
                 for a in range(dim):
@@ -235,8 +235,8 @@ def velocity_divergence(n_fluid, x, v, mass, rho, indptr, indices, box_length, p
         ri = 1.0 / (rho[i] * rho[i])
         for p in range(indptr[i], indptr[i + 1]):
             j = indices[p]
-            d[0], d[1], d[2], r2 = _pair(x, i, j, box_length, periodic)
-            f = mass[j] * _grad_factor(kernel, np.sqrt(r2), inv_h, sigma_h, dim)
+            d[0], d[1], d[2], r2 = pair_separation(x, i, j, box_length, periodic)
+            f = mass[j] * kernel_gradient_factor(kernel, np.sqrt(r2), inv_h, sigma_h, dim)
             rj = 1.0 / (rho[j] * rho[j])
             for a in range(dim):
                 s += f * (v[j, a] * rj + v[i, a] * ri) * d[a]
@@ -267,8 +267,8 @@ def pressure_acceleration(n_fluid, x, pressure, mass, rho, ptr, idx, bounds, box
             pi = pressure[i] / (rho[i] * rho[i])
             for p in range(ptr[i], ptr[i + 1]):
                 j = idx[p]
-                d[0], d[1], d[2], r2 = _pair(x, i, j, box_length, periodic)
-                f = _grad_factor(kernel, np.sqrt(r2), inv_h, sigma_h, dim)
+                d[0], d[1], d[2], r2 = pair_separation(x, i, j, box_length, periodic)
+                f = kernel_gradient_factor(kernel, np.sqrt(r2), inv_h, sigma_h, dim)
                 if difference:
                     k = f * (pressure[j] - pressure[i]) / (rho[i] * rho[j])
                 else:
@@ -313,10 +313,10 @@ def _poisson_fill(n_fluid, x, v, mass, rho, parent_of, indptr, indices, box_leng
         ri = 1.0 / (rho[i] * rho[i])
         for p in range(indptr[i], indptr[i + 1]):
             j = indices[p]
-            d[0], d[1], d[2], r2 = _pair(x, i, j, box_length, periodic)
+            d[0], d[1], d[2], r2 = pair_separation(x, i, j, box_length, periodic)
             if r2 >= cut2 or r2 == 0.0:
                 continue  # a stored zero would cost every matrix-vector product
-            f = mass[j] * _grad_factor(kernel, np.sqrt(r2), inv_h, sigma_h, dim)
+            f = mass[j] * kernel_gradient_factor(kernel, np.sqrt(r2), inv_h, sigma_h, dim)
             rj = 1.0 / (rho[j] * rho[j])
             for a in range(dim):
                 s += f * (v[j, a] * rj + v[i, a] * ri) * d[a]
@@ -454,7 +454,7 @@ def wall_particle_repulsion(n_fluid, x, indptr, indices, box_length, periodic, s
             j = indices[p]
             if j < n_fluid:
                 continue
-            d[0], d[1], d[2], r2 = _pair(x, i, j, box_length, periodic)
+            d[0], d[1], d[2], r2 = pair_separation(x, i, j, box_length, periodic)
             mag = _eq30_factor(r2, spacing, strength)
             for a in range(dim):
                 acc[i, a] += mag * d[a]
@@ -476,7 +476,7 @@ def shepard_interpolate(queries, x, values, mass, rho, indptr, indices, box_leng
         for p in range(indptr[i], indptr[i + 1]):
             j = indices[p]
             r2 = 0.0
-            for a in range(dim):  # queries and x differ: _pair takes one array
+            for a in range(dim):  # queries and x differ: pair_separation takes one array
                 d = minimum_image(queries[i, a] - x[j, a], box_length[a], periodic[a])
                 r2 += d * d
             w = mass[j] / rho[j] * sigma * kernel_shape(kernel, np.sqrt(r2) * inv_h, dim)

@@ -20,7 +20,7 @@ import numpy as np
 from numba import njit, prange
 
 from .kernels import kernel_shape, kernel_sigma
-from .operators import _grad_factor, _pair
+from .operators import kernel_gradient_factor, pair_separation
 
 
 @njit(cache=True, parallel=True)
@@ -47,9 +47,9 @@ def shift_positions(n_fluid, x, v, mass, rho, ptr, idx, bounds, box_length, peri
             vi = mass[i] / rho[i]
             for p in range(ptr[i], ptr[i + 1]):
                 j = idx[p]
-                d[0], d[1], d[2], r2 = _pair(x, i, j, box_length, periodic)
+                d[0], d[1], d[2], r2 = pair_separation(x, i, j, box_length, periodic)
                 r = np.sqrt(r2)
-                f = _grad_factor(kernel, r, inv_h, sigma_h, dim)
+                f = kernel_gradient_factor(kernel, r, inv_h, sigma_h, dim)
                 fj = mass[j] / rho[j] * f
                 fi = vi * f
                 g = 1.0
