@@ -21,23 +21,27 @@ With ``SPHParameters.fixed_particles`` (creeping flow only) steps 5 and 6 and th
 repulsion are skipped and r* = r: the particles stay where the initial relaxation put them.
 """
 
+from __future__ import annotations
+
 import math
 import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from . import operators as ops
-from .geometry import BALL, keep_off_solids, signed_distances
+from .geometry import BALL, Domain, keep_off_solids, signed_distances
 from .kernels import SUPPORT_RADIUS, kernel_code
 from .neighbours import neighbour_lists
 from .parameters import FluidProperties, SPHParameters, time_step_limits
-from .ppe import PressureSolveError, solve_pressure
+from .ppe import PressureSolve, PressureSolveError, solve_pressure
+from .shifting import shift_positions
+from .wall_models import DummyWalls, MirrorWalls, WallModel
+from .walls import surface_points
+
 # Steps of motion the neighbour-list skin holds (see Simulation._rebuild).
 SKIN_STEPS = 4.0
-
-from .walls import mirror_pairs, mirror_stress, place_mirrors, surface_points
-from .walls import dummy_image_interpolation, dummy_parents, dummy_wall_particles
 
 
 class SimulationDiverged(RuntimeError):
@@ -47,7 +51,7 @@ class SimulationDiverged(RuntimeError):
     :class:`State` at the end of the last good step.
     """
 
-    def __init__(self, step, reason, last_state):
+    def __init__(self, step: int, reason: str, last_state: State):
         super().__init__(f"step {step}: {reason}")
         self.step = step
         self.reason = reason
@@ -65,7 +69,8 @@ class State:
     pressure: np.ndarray
     density: np.ndarray
 
-    def copy(self):
+    def copy(self) -> State:
+        """A deep copy (the arrays copied)."""
         return State(self.time, self.step, self.positions.copy(), self.velocities.copy(),
                      self.pressure.copy(), self.density.copy())
 
@@ -79,7 +84,8 @@ class BodyForce:
     viscous: np.ndarray
 
     @property
-    def total(self):
+    def total(self) -> np.ndarray:
+        """Pressure plus viscous force [N]."""
         return self.pressure + self.viscous
 
 
@@ -94,7 +100,8 @@ class History:
     ppe_residual: list = field(default_factory=list)
     body_acceleration: list = field(default_factory=list)
 
-    def arrays(self):
+    def arrays(self) -> dict[str, np.ndarray]:
+        """Each recorded quantity as an array, first axis the recorded steps."""
         return {k: np.asarray(v) for k, v in self.__dict__.items()}
 
 
@@ -118,7 +125,7 @@ class Result:
     cell_volume: float
 
     @property
-    def mean_pressure_gradient(self):
+    def mean_pressure_gradient(self) -> np.ndarray:
         """Equivalent mean pressure gradient [Pa/m]: body force per fluid volume, rho g.
 
         A flow driven by a body force rho g on the fluid has the same velocity field as one
@@ -127,7 +134,7 @@ class Result:
         """
         return self.density * self.body_acceleration
 
-    def write_vtk(self, path):
+    def write_vtk(self, path: str) -> None:
         """Write the particles and their fields as a VTK file (ParaView) through meshio."""
         from .io import write_particles_vtk
 
@@ -146,10 +153,18 @@ class Simulation:
         value, and each step it is corrected so that the superficial velocity along it
         equals the target (see :meth:`_hold_flow_rate`); ``history.body_acceleration``
         records it, and steady state is judged on it.
+
+    The wall particles are those of ``params.wall_model`` (``walls``, a
+    :class:`~sph.wall_models.WallModel`); the type-2 surface points (``wall_points``,
+    ``wall_area``, ``wall_solid``, ``wall_normal``) are the quadrature of the traction on
+    the solids (:meth:`body_forces`) whatever the model.
     """
 
-    def __init__(self, domain, fluid, params, body_acceleration, velocity_scale=None,
-                 initial_velocity=None, target_superficial_velocity=None):
+    def __init__(self, domain: Domain, fluid: FluidProperties, params: SPHParameters,
+                 body_acceleration: Sequence[float] | np.ndarray,
+                 velocity_scale: float | None = None,
+                 initial_velocity: Callable[[np.ndarray], np.ndarray] | None = None,
+                 target_superficial_velocity: float | None = None):
         if not isinstance(fluid, FluidProperties):
             raise TypeError("fluid must be a FluidProperties")
         if not isinstance(params, SPHParameters):
@@ -211,19 +226,40 @@ class Simulation:
 
         self.wall_points, self.wall_area, self.wall_solid, self.wall_normal = surface_points(
             domain, spacing)
-        self.dummy_walls = params.wall_model == "dummy" and self.kind.size > 0
-        if self.dummy_walls:
-            # Deep enough for the support of a fluid particle up to half a spacing inside
-            # a solid (deeper is refused as a divergence, see _check).
-            (self.dummy_points, self.dummy_solid, self.dummy_normal,
-             self.dummy_image) = dummy_wall_particles(domain, spacing, self.support + 0.5 * spacing)
+        self.walls: WallModel
+        if params.wall_model == "dummy":
+            self.walls = DummyWalls(domain, spacing, self.kernel, self.h, self.support,
+                                    params.dummy_velocity)
+        else:
+            self.walls = MirrorWalls(domain, self.wall_points, spacing,
+                                     params.repulsion_radius * spacing)
         self.state = State(0.0, 0, x, v, np.zeros(self.n_fluid), np.full(self.n_fluid, fluid.density))
-        self._list_positions = None
         self.history = History()
         self.relaxation = None  # (iterations, last shift / h) of relax_particles, once run
+        # Neighbour lists over the fluid and wall particles, by _rebuild before the first
+        # operator is evaluated: rows for the fluid particles (CSR indptr, indices), each
+        # pair once (pairs, sph.operators.half_list), the fluid particle each of the
+        # extended particles takes its values from (parent_of), and the positions they
+        # were built at (_list_positions; None: no list yet).
+        self.indptr: np.ndarray | None = None
+        self.indices: np.ndarray | None = None
+        self.pairs: tuple | None = None
+        self.parent_of: np.ndarray | None = None
+        self._list_positions: np.ndarray | None = None
+        # The PPE solves, by step: the matrix storage reused from step to step, and the
+        # last two solutions (the starting guess, _pressure_guess; None before them).
+        self._ppe_buffers: tuple | None = None
+        self._last_ppe: PressureSolve | None = None
+        self._previous_ppe: PressureSolve | None = None
+
+    @property
+    def dummy_walls(self) -> bool:
+        """Whether the wall particles are fixed dummies (``SPHParameters.wall_model``) and
+        there are solids for them to fill."""
+        return isinstance(self.walls, DummyWalls) and self.kind.size > 0
 
     # -- set-up -----------------------------------------------------------------------
-    def _check_solids_fit(self):
+    def _check_solids_fit(self) -> None:
         for s in self.domain.solids:
             if hasattr(s, "centre") and hasattr(s, "radius") and not hasattr(s, "axis"):
                 for a in range(self.dim):
@@ -238,7 +274,7 @@ class Simulation:
                             f"a tube of radius {s.radius:g} m does not fit the box: its "
                             f"diameter exceeds length[{a}] = {self.length[a]:g} m")
 
-    def _lattice(self):
+    def _lattice(self) -> np.ndarray:
         """Cartesian lattice of spacing L0, kept where it lies in the fluid."""
         spacing = self.params.particle_spacing
         axes = []
@@ -258,7 +294,22 @@ class Simulation:
         return np.ascontiguousarray(x)
 
     # -- neighbour lists --------------------------------------------------------------
-    def _needs_rebuild(self, *positions):
+    def update_neighbour_lists(self, positions: np.ndarray | None = None) -> None:
+        """Rebuild the neighbour lists and the wall particles for fluid particles at
+        ``positions`` (n_fluid, dim) [m], default the state's, unless the lists already
+        hold them (no particle moved half the skin since they were built)."""
+        x = self.state.positions if positions is None else positions
+        if self._needs_rebuild(x):
+            self._rebuild(x)
+
+    def summation_density(self, positions: np.ndarray | None = None) -> np.ndarray:
+        """Summation density (eq 15) [kg/m^3] of the fluid particles at ``positions``
+        (n_fluid, dim) [m], default the state's, with the wall particles of the run."""
+        x = self.state.positions if positions is None else positions
+        self.update_neighbour_lists(x)
+        return self._density(self.walls.extend_positions(x), self._masses())
+
+    def _needs_rebuild(self, *positions: np.ndarray) -> bool:
         if self._list_positions is None:
             return True
         limit = 0.5 * self.skin
@@ -267,91 +318,41 @@ class Simulation:
             for a in range(self.dim):
                 if self.periodic[a]:
                     d[:, a] -= self.length[a] * np.round(d[:, a] / self.length[a])
-            # Mirrors behind a concave wall move by up to (R + d)/(R - d) times their parent.
-            factor = 2.0 if self.kind.size else 1.0
-            if np.sqrt(np.max(np.sum(d * d, axis=1))) * factor > limit:
+            if np.sqrt(np.max(np.sum(d * d, axis=1))) * self.walls.skin_factor > limit:
                 return True
         return False
 
-    def _rebuild(self, x, v=None):
-        # The skin must hold a few steps of motion (twice that behind a concave wall,
-        # where mirrors move faster than their parents), else the list would be rebuilt
-        # every step; creeping flows keep the base skin and rebuild rarely.
+    def _rebuild(self, x: np.ndarray, v: np.ndarray | None = None) -> None:
+        # The skin must hold a few steps of motion (times the wall model's skin factor:
+        # mirrors behind a concave wall move faster than their parents), else the list
+        # would be rebuilt every step; creeping flows keep the base skin and rebuild rarely.
         if v is not None and v.size:
             step_motion = float(np.sqrt(np.max(np.sum(v * v, axis=1)))) * self.dt
-            factor = 2.0 if self.kind.size else 1.0
-            self.skin = max(self.base_skin, SKIN_STEPS * factor * step_motion)
-        band = self.support + self.skin
-        if self.dummy_walls:
-            parent = dummy_parents(x, self.dummy_points, self.dummy_image, self.lower,
-                                   self.length, self.periodic, band)
-            self._dummy_used = np.flatnonzero(parent >= 0)
-            self.m_parent = parent[self._dummy_used]
-            self.m_solid = self.dummy_solid[self._dummy_used]
-            self._dummy_velocity_map = None
-            if self.params.dummy_velocity == "interpolated":
-                self._dummy_velocity_map = dummy_image_interpolation(
-                    x, self.dummy_image[self._dummy_used], self.m_parent, self.lower, self.length,
-                    self.periodic, self.kernel, self.h, self.support)
-        elif self.kind.size:
-            self.m_parent, self.m_solid = mirror_pairs(x, self.kind, self.solid_params,
-                                                       self.length, self.periodic, band)
-        else:
-            self.m_parent = np.zeros(0, dtype=np.int64)
-            self.m_solid = np.zeros(0, dtype=np.int64)
-        nm = self.m_parent.size
-        self.x_mirror = np.empty((nm, self.dim))
-        self.n_mirror = np.empty((nm, self.dim))
-        self.r_mirror = np.empty(nm)
-        if self.dummy_walls:
-            # fixed: placed once per list; each carries one lattice cell's mass, rho0 L0^dim
-            self.x_mirror[:] = self.dummy_points[self._dummy_used]
-            self.n_mirror[:] = self.dummy_normal[self._dummy_used]
-            self.r_mirror[:] = 1.0
-        x_all = self._all_positions(x)
-        # Rows for the fluid particles only: no operator is evaluated at a mirror.
+            self.skin = max(self.base_skin,
+                            SKIN_STEPS * self.walls.skin_factor * step_motion)
+        self.walls.rebuild(x, self.support + self.skin, self.skin)
+        x_all = self.walls.extend_positions(x)
+        # Rows for the fluid particles only: no operator is evaluated at a wall particle.
         self.indptr, self.indices = neighbour_lists(x_all, self.lower, self.length,
                                                     self.periodic, self.support + self.skin,
                                                     n_self=self.n_fluid)
         # each pair once, for the operators that are symmetric sums (sph.operators.half_list)
         self.pairs = ops.half_list(self.n_fluid, self.indptr, self.indices)
-        self.parent_of = np.concatenate([np.arange(self.n_fluid), self.m_parent])
-        if self.wall_points.shape[0]:
-            self.w_indptr, self.w_indices = neighbour_lists(
-                self.wall_points, self.lower, self.length, self.periodic,
-                self.params.particle_spacing + self.skin, queries=x)
+        self.parent_of = np.concatenate([np.arange(self.n_fluid), self.walls.parent])
         self._list_positions = x.copy()
 
-    def _all_positions(self, x):
-        if not self.dummy_walls:
-            place_mirrors(x, self.m_parent, self.m_solid, self.kind, self.solid_params,
-                          self.lower, self.length, self.periodic, self.x_mirror,
-                          self.n_mirror, self.r_mirror)
-        return np.ascontiguousarray(np.concatenate([x, self.x_mirror]))
-
-    def _extend(self, fluid_values, mirror_sign=1.0):
-        return np.concatenate([fluid_values, mirror_sign * fluid_values[self.m_parent]])
-
-    def _extend_velocity(self, v):
-        """Fluid and wall-particle velocities: the opposite of the parent's (mirrors, and
-        dummies by default), or of the velocity interpolated at the dummy's image
-        (``SPHParameters.dummy_velocity``)."""
-        velocity_map = getattr(self, "_dummy_velocity_map", None) if self.dummy_walls else None
-        if velocity_map is None:
-            return self._extend(v, -1.0)
-        return np.concatenate([v, -(velocity_map @ v)])
-
-    def _masses(self):
-        return np.concatenate([np.full(self.n_fluid, self.mass), self.mass * self.r_mirror])
+    def _masses(self) -> np.ndarray:
+        return self.walls.masses(self.n_fluid, self.mass)
 
     # -- one step ---------------------------------------------------------------------
-    def _density(self, x_all, mass_all):
+    def _density(self, x_all: np.ndarray, mass_all: np.ndarray) -> np.ndarray:
         return ops.density_summation(self.n_fluid, x_all, mass_all, *self.pairs, self.length,
                                      self.periodic, self.kernel, self.h)
 
-    def _viscous_acceleration(self, x_all, v, rho, mass_all):
-        v_all = self._extend_velocity(v)
-        rho_all = self._extend(rho)
+    def _viscous_acceleration(self, x_all: np.ndarray, v: np.ndarray, rho: np.ndarray,
+                              mass_all: np.ndarray) -> np.ndarray:
+        v_all = self.walls.extend_velocity(v)
+        rho_all = self.walls.extend_scalar(rho)
         mu = self.fluid.viscosity
         if self.params.viscous_model == "morris":
             return ops.morris_viscous_acceleration(
@@ -361,39 +362,29 @@ class Simulation:
                                      self.indices, self.length, self.periodic, self.kernel, self.h)
         mu_grad = mu * grad
         tau_fluid = mu_grad + np.transpose(mu_grad, (0, 2, 1))
-        tau_mirror = np.empty((self.m_parent.size, self.dim, self.dim))
-        mirror_stress(mu_grad, self.m_parent, self.n_mirror, tau_mirror)
-        tau_all = np.concatenate([tau_fluid, tau_mirror])
+        tau_all = np.concatenate([tau_fluid, self.walls.stress(mu_grad)])
         return ops.stress_divergence(self.n_fluid, x_all, tau_all, mass_all, rho_all, self.indptr,
                                      self.indices, self.length, self.periodic, self.kernel, self.h)
 
-    def _repulsion(self, x):
+    def _repulsion(self, x: np.ndarray) -> np.ndarray | float:
         if self.wall_points.shape[0] == 0 or self.repulsion == 0.0:
             return 0.0
-        if self.dummy_walls:
-            # eq 30 from the dummies themselves, with the seed's cut-off L0
-            return ops.wall_particle_repulsion(
-                self.n_fluid, np.concatenate([x, self.x_mirror]), *self.pairs[:2],
-                self.length, self.periodic, self.params.particle_spacing, self.repulsion)
-        return ops.repulsive_acceleration(self.n_fluid, x, self.wall_points, self.w_indptr,
-                                          self.w_indices, self.length, self.periodic,
-                                          self.params.repulsion_radius * self.params.particle_spacing,
-                                          self.repulsion)
+        return self.walls.repulsion(x, self.pairs, self.repulsion)
 
-    def _wrap(self, x):
+    def _wrap(self, x: np.ndarray) -> np.ndarray:
         for a in range(self.dim):
             if self.periodic[a]:
                 x[:, a] = self.lower[a] + np.mod(x[:, a] - self.lower[a], self.length[a])
         return x
 
-    def step(self):
+    def step(self) -> None:
         """Advance one time step; raises :class:`SimulationDiverged` on failure."""
         s = self.state
         dt = self.dt
         x, v = s.positions, s.velocities
         if self._needs_rebuild(x):
             self._rebuild(x, v)
-        x_all = self._all_positions(x)
+        x_all = self.walls.extend_positions(x)
         mass_all = self._masses()
         rho = self._density(x_all, mass_all)
         fixed = self.params.fixed_particles
@@ -412,14 +403,14 @@ class Simulation:
             x_star = self._wrap(x + v_star * dt)
             if self._needs_rebuild(x_star):
                 self._rebuild(x_star, v_star)
-            xs_all = self._all_positions(x_star)
+            xs_all = self.walls.extend_positions(x_star)
             mass_all = self._masses()
             rho_star = self._density(xs_all, mass_all)
-        rho_star_all = self._extend(rho_star)
+        rho_star_all = self.walls.extend_scalar(rho_star)
         row_ptr, row_end, cols, vals, div = ops.poisson_system(
-            self.n_fluid, xs_all, self._extend_velocity(v_star), mass_all, rho_star_all,
+            self.n_fluid, xs_all, self.walls.extend_velocity(v_star), mass_all, rho_star_all,
             self.parent_of, self.indptr, self.indices, self.length, self.periodic, self.kernel,
-            self.h, self.eta, buffers=getattr(self, "_ppe_buffers", None))
+            self.h, self.eta, buffers=self._ppe_buffers)
         self._ppe_buffers = (cols, vals)
         try:
             sol = solve_pressure(row_ptr, cols, vals, -div / dt, self._pressure_guess(s),
@@ -433,7 +424,7 @@ class Simulation:
         p = p - (p.min() if self.params.pressure_gauge == "non_negative" else p.mean())
         gradient = (ops.pressure_acceleration_difference
                     if self.params.pressure_gradient == "difference" else ops.pressure_acceleration)
-        acc_p = gradient(self.n_fluid, xs_all, self._extend(p), mass_all, rho_star_all,
+        acc_p = gradient(self.n_fluid, xs_all, self.walls.extend_scalar(p), mass_all, rho_star_all,
                          *self.pairs, self.length, self.periodic, self.kernel, self.h)
         v_new = v_star + acc_p * dt
         x_new = x if fixed else self._wrap(x + 0.5 * (v + v_new) * dt)
@@ -443,23 +434,23 @@ class Simulation:
         if self.target_superficial_velocity is not None:
             v_new = self._hold_flow_rate(v_new, rho_star)
         self.state = State(s.time + dt, s.step + 1, x_new, v_new, p, rho_star)
-        self._previous_ppe = getattr(self, "_last_ppe", None)
+        self._previous_ppe = self._last_ppe
         self._last_ppe = sol
 
-    def _pressure_guess(self, s):
+    def _pressure_guess(self, s: State) -> np.ndarray:
         """Starting guess of the PPE: the raw solutions of the last two steps extrapolated
         linearly in time (the previous one alone on the first steps, or where the particle
         count changed). A pressure that evolves smoothly (a decaying vortex, a flow being
         set up) is then predicted to second order, not first; a steady one is unchanged."""
-        last = getattr(self, "_last_ppe", None)
+        last = self._last_ppe
         if last is None:
             return s.pressure
-        previous = getattr(self, "_previous_ppe", None)
+        previous = self._previous_ppe
         if previous is None or previous.pressure.shape != last.pressure.shape:
             return last.pressure
         return 2.0 * last.pressure - previous.pressure
 
-    def _hold_flow_rate(self, v, rho):
+    def _hold_flow_rate(self, v: np.ndarray, rho: np.ndarray) -> np.ndarray:
         """Add the uniform velocity that restores the target flow rate; fold it into g.
 
         A body force accelerates every fluid particle alike, so the increment Delta that
@@ -477,31 +468,29 @@ class Simulation:
         self.g = self.g + (delta / self.dt) * direction
         return v + delta * direction
 
-    def _rhs_scale(self, v_star):
+    def _rhs_scale(self, v_star: np.ndarray) -> float:
         speed = float(np.sqrt(np.max(np.sum(v_star * v_star, axis=1))))
         return math.sqrt(self.n_fluid) * speed / (self.h * self.dt)
 
-    def _shift(self, x, v, rho):
+    def _shift(self, x: np.ndarray, v: np.ndarray, rho: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Fickian shifting of Lind et al. (2012): dr = -D grad C, D = A h |v|max dt.
 
         ``rho`` is the step's density at r* (see :mod:`sph.shifting` for why not at x).
         """
-        from .shifting import shift_positions
-
         if self._needs_rebuild(x):
             self._rebuild(x, v)
-        x_all = self._all_positions(x)
+        x_all = self.walls.extend_positions(x)
         mass_all = self._masses()
         vmax = float(np.sqrt(np.max(np.sum(v * v, axis=1))))
         diffusivity = self.params.shifting_coefficient * self.h * vmax * self.dt
-        x_new, v_new = shift_positions(self.n_fluid, x_all, self._extend_velocity(v), mass_all,
-                                       self._extend(rho), *self.pairs, self.length,
+        x_new, v_new = shift_positions(self.n_fluid, x_all, self.walls.extend_velocity(v), mass_all,
+                                       self.walls.extend_scalar(rho), *self.pairs, self.length,
                                        self.periodic, self.kernel, self.h, diffusivity,
                                        0.2 * self.h, self.params.shifting_anti_clumping,
                                        self.params.particle_spacing)
         return self._wrap(x_new), v_new
 
-    def _check(self, x, v, s):
+    def _check(self, x: np.ndarray, v: np.ndarray, s: State) -> None:
         if not (np.all(np.isfinite(v)) and np.all(np.isfinite(x))):
             raise SimulationDiverged(s.step + 1, "non-finite velocity or position", s.copy())
         self._check_speed(v, s, "after the correction (eq 23)")
@@ -514,7 +503,7 @@ class Simulation:
                     s.step + 1, f"fluid particle {worst} is {-phi[worst]:.3e} m inside solid "
                     f"{which[worst]} (more than half a particle spacing)", s.copy())
 
-    def _check_speed(self, v, s, where):
+    def _check_speed(self, v: np.ndarray, s: State, where: str) -> None:
         """A particle crossing half a smoothing length in one step: the run has blown up."""
         speed = float(np.sqrt(np.max(np.sum(v * v, axis=1))))
         if speed * self.dt > 0.5 * self.h:
@@ -524,7 +513,8 @@ class Simulation:
                 s.copy())
 
     # -- initial arrangement ----------------------------------------------------------
-    def relax_particles(self, max_iterations=400, tolerance=2e-4, diffusion_number=0.5):
+    def relax_particles(self, max_iterations: int = 400, tolerance: float = 2e-4,
+                        diffusion_number: float = 0.5) -> tuple[int, float]:
         """Relax the initial lattice next to curved walls by Fickian shifting at rest.
 
         The lattice is cut at ``wall_gap`` L0 from the solids. At a plane wall whose
@@ -546,8 +536,6 @@ class Simulation:
         evolution is the solver's own shifting operator. Returns (iterations, largest
         shift / h of the last iteration). Call it before the first step.
         """
-        from .shifting import shift_positions
-
         if self.state.step != 0:
             raise RuntimeError("relax_particles must be called before the first step")
         if not max_iterations >= 1:
@@ -563,11 +551,11 @@ class Simulation:
         for it in range(1, max_iterations + 1):
             if self._needs_rebuild(x):
                 self._rebuild(x)
-            x_all = self._all_positions(x)
+            x_all = self.walls.extend_positions(x)
             mass_all = self._masses()
             rho = self._density(x_all, mass_all)
-            x_new, _ = shift_positions(self.n_fluid, x_all, self._extend_velocity(rest), mass_all,
-                                       self._extend(rho), *self.pairs, self.length,
+            x_new, _ = shift_positions(self.n_fluid, x_all, self.walls.extend_velocity(rest), mass_all,
+                                       self.walls.extend_scalar(rho), *self.pairs, self.length,
                                        self.periodic, self.kernel, self.h,
                                        diffusion_number * self.h ** 2, 0.05 * self.h,
                                        correct_velocity=False)
@@ -577,12 +565,9 @@ class Simulation:
             # wall gap to a solid, so that no particle nearly coincides with its mirror.
             # (dummy walls: eq 30 acts from the dummies, L0 away on the lattice, not from
             # the surface points)
-            if self.wall_points.shape[0] and self.repulsion > 0.0 and not self.dummy_walls:
-                if self._needs_rebuild(x_new):
-                    self._rebuild(x_new)
-                ops.keep_off_points(self.n_fluid, x_new, self.wall_points, self.w_indptr,
-                                    self.w_indices, self.length, self.periodic,
-                                    self.params.repulsion_radius * self.params.particle_spacing)
+            if self.repulsion > 0.0 and self.walls.repels_from_surface:
+                self.update_neighbour_lists(x_new)
+                self.walls.keep_off_surface(x_new)
             keep_off_solids(x_new, self.kind, self.solid_params, self.length, self.periodic,
                             0.5 * self.params.wall_gap * self.params.particle_spacing)
             d = x_new - x
@@ -593,25 +578,26 @@ class Simulation:
         self._check(x, self.state.velocities, self.state)
         if self._needs_rebuild(x):
             self._rebuild(x)
-        x_all = self._all_positions(x)
+        x_all = self.walls.extend_positions(x)
         self.state = State(0.0, 0, x, self.state.velocities, self.state.pressure,
                            self._density(x_all, self._masses()))
         self.relaxation = (it, largest)
         return it, largest
 
     # -- diagnostics ------------------------------------------------------------------
-    def superficial_velocity(self, cell_volume=None):
+    def superficial_velocity(self, cell_volume: float | None = None) -> np.ndarray:
         """Sum of (m/rho) v over the fluid divided by the cell volume [m/s], per axis."""
         s = self.state
         vol = self.mass / s.density
         cell_volume = self.domain.volume if cell_volume is None else cell_volume
         return (vol[:, None] * s.velocities).sum(axis=0) / cell_volume
 
-    def kinetic_energy(self):
+    def kinetic_energy(self) -> float:
+        """Kinetic energy of the fluid particles [J] (per unit depth in 2D)."""
         s = self.state
         return 0.5 * self.mass * float(np.sum(s.velocities ** 2))
 
-    def body_forces(self):
+    def body_forces(self) -> list[BodyForce]:
         """Force of the fluid on each solid, from the stresses at its type-2 surface points.
 
         sigma = -P I + tau is interpolated (Shepard-normalised, fluid and mirror particles)
@@ -624,18 +610,17 @@ class Simulation:
         x = s.positions
         if self._needs_rebuild(x):
             self._rebuild(x)
-        x_all = self._all_positions(x)
+        x_all = self.walls.extend_positions(x)
         mass_all = self._masses()
-        rho_all = self._extend(s.density)
+        rho_all = self.walls.extend_scalar(s.density)
         mu = self.fluid.viscosity
-        grad = ops.velocity_gradient(self.n_fluid, x_all, self._extend_velocity(s.velocities),
+        grad = ops.velocity_gradient(self.n_fluid, x_all, self.walls.extend_velocity(s.velocities),
                                      mass_all, rho_all, self.indptr, self.indices, self.length,
                                      self.periodic, self.kernel, self.h)
         mu_grad = mu * grad
-        tau_m = np.empty((self.m_parent.size, self.dim, self.dim))
-        mirror_stress(mu_grad, self.m_parent, self.n_mirror, tau_m)
-        tau = np.concatenate([mu_grad + np.transpose(mu_grad, (0, 2, 1)), tau_m])
-        values = np.column_stack([self._extend(s.pressure), tau.reshape(len(tau), -1)])
+        tau = np.concatenate([mu_grad + np.transpose(mu_grad, (0, 2, 1)),
+                              self.walls.stress(mu_grad)])
+        values = np.column_stack([self.walls.extend_scalar(s.pressure), tau.reshape(len(tau), -1)])
         ptr, idx = neighbour_lists(x_all, self.lower, self.length, self.periodic, self.support,
                                    queries=self.wall_points)
         at_wall = ops.shepard_interpolate(self.wall_points, x_all, values, mass_all, rho_all,
@@ -652,19 +637,21 @@ class Simulation:
             forces.append(BodyForce(k, f_p[sel].sum(axis=0), f_v[sel].sum(axis=0)))
         return forces
 
-    def _record(self):
+    def _record(self) -> None:
         h = self.history
         h.time.append(self.state.time)
         h.superficial_velocity.append(self.superficial_velocity())
         h.kinetic_energy.append(self.kinetic_energy())
-        sol = getattr(self, "_last_ppe", None)
+        sol = self._last_ppe
         h.ppe_iterations.append(sol.iterations if sol else 0)
         h.ppe_residual.append(sol.relative_residual if sol else 0.0)
         h.body_acceleration.append(self.g.copy())
 
     # -- driver -----------------------------------------------------------------------
-    def run(self, end_time=None, max_steps=None, steady_tolerance=None, steady_window=None,
-            record_every=1, progress=True, callback=None):
+    def run(self, end_time: float | None = None, max_steps: int | None = None,
+            steady_tolerance: float | None = None, steady_window: float | None = None,
+            record_every: int = 1, progress: bool = True,
+            callback: Callable[[Simulation], None] | None = None) -> Result:
         """Advance until ``end_time``, ``max_steps`` or a steady state, whichever comes first.
 
         Steady state is declared when the superficial velocity (the body acceleration, at
@@ -731,7 +718,7 @@ class Simulation:
             body_acceleration=self.g, density=self.fluid.density,
             viscosity=self.fluid.viscosity, cell_volume=self.domain.volume)
 
-    def _is_steady(self, tol, window):
+    def _is_steady(self, tol: float, window: float) -> bool:
         t = np.asarray(self.history.time)
         if t.size < 3 or t[-1] - t[0] < 2 * window:
             return False
