@@ -36,22 +36,15 @@ def bed(geometry, body_acceleration, velocity_scale, **params):
                         body_acceleration=body_acceleration, velocity_scale=velocity_scale, **params)
 
 
-def summation_density(sim):
-    x = sim.state.positions
-    sim._rebuild(x, sim.state.velocities)
-    x_all = sim._all_positions(x)
-    return sim._density(x_all, sim._masses())
-
-
 def test_dummy_walls_give_every_particle_of_the_bed_the_full_density(geometry):
     sim = bed(geometry, 0.0, 0.0, **BED_SPH_PARAMETERS)
-    rho = summation_density(sim)
+    rho = sim.summation_density()
     # the lattice is split between fluid and dummies, so each particle sees a full lattice
     # (measured: 1000.1 kg/m^3 for all 2425 particles)
     assert np.all(np.abs(rho / CASE.density - 1) < 1e-3), (rho.min(), rho.max())
     # the seed's mirrors in the same pores (measured: min 371, mean 732 kg/m^3 at
     # wall_gap 0.1): the deficit that drove the divergence
-    mirrors = summation_density(bed(geometry, 0.0, 0.0, wall_gap=0.1, repulsion_radius=0.1))
+    mirrors = bed(geometry, 0.0, 0.0, wall_gap=0.1, repulsion_radius=0.1).summation_density()
     assert mirrors.min() < 0.5 * CASE.density, mirrors.min()
 
 
@@ -70,7 +63,7 @@ def test_bed_at_24_across_runs_at_the_case_velocity(geometry):
     steps = 40
     sim.run(max_steps=steps, progress=False)  # raises SimulationDiverged on failure
     assert sim.state.step == steps
-    rho = summation_density(sim)
+    rho = sim.summation_density()
     speed = np.sqrt((sim.state.velocities ** 2).sum(axis=1))
     phi, _ = signed_distances(sim.state.positions, sim.kind, sim.solid_params, sim.length, sim.periodic)
     spacing = geometry.spacing
@@ -121,7 +114,7 @@ def test_fixed_particles_hold_the_bed_flow_that_moving_particles_lose(geometry):
     assert np.array_equal(sim.state.positions, start)
     assert abs(u75 / u45 - 1) < 1e-5, (u45, u75)
     assert 0.99 * CASE.superficial_velocity < u75 < 1.01 * CASE.superficial_velocity, u75
-    rho = summation_density(sim)
+    rho = sim.summation_density()
     assert np.all(np.abs(rho / CASE.density - 1) < 1e-3), (rho.min(), rho.max())
 
 
@@ -129,10 +122,10 @@ def test_dummy_velocities_interpolated_at_the_images_reverse_a_uniform_flow(geom
     # Shepard weights sum to one, so a uniform flow is reversed exactly on every dummy
     # that has fluid within reach of its image (sph.walls.dummy_image_interpolation)
     sim = bed(geometry, 0.0, 0.0, **BED_SPH_PARAMETERS)
-    sim._rebuild(sim.state.positions)
-    velocity_map = sim._dummy_velocity_map
-    assert velocity_map.shape == (sim.m_parent.size, sim.n_fluid)
+    sim.update_neighbour_lists()
+    velocity_map = sim.walls.velocity_map
+    assert velocity_map.shape == (sim.walls.count, sim.n_fluid)
     np.testing.assert_allclose(np.asarray(velocity_map.sum(axis=1)).ravel(), 1.0, rtol=1e-12)
     uniform = np.tile([1e-4, -2e-4, 3e-4], (sim.n_fluid, 1))
-    wall = sim._extend_velocity(uniform)[sim.n_fluid:]
+    wall = sim.walls.extend_velocity(uniform)[sim.n_fluid:]
     np.testing.assert_allclose(wall, np.broadcast_to(-uniform[0], wall.shape), rtol=1e-12)

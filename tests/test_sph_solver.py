@@ -111,10 +111,7 @@ def test_body_force_equals_pressure_gradient_definition():
 def _first_layer_density(sim):
     """Mean summation density / rho0 of the fluid particles within h of the disc."""
     x = sim.state.positions
-    if sim._needs_rebuild(x):
-        sim._rebuild(x)
-    x_all = sim._all_positions(x)
-    rho = sim._density(x_all, sim._masses())
+    rho = sim.summation_density(x)
     centre, radius = sim.domain.solids[0].centre, sim.domain.solids[0].radius
     near = np.hypot(*(x - np.asarray(centre)).T) - radius < sim.h
     return float(rho[near].mean()) / sim.fluid.density
