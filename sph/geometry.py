@@ -27,15 +27,15 @@ N_PARAMS = 7
 class Plane:
     """Half-space solid below a plane: fluid where (x - point) . normal > 0."""
 
-    point: tuple
-    normal: tuple
+    point: tuple[float, ...]
+    normal: tuple[float, ...]
 
 
 @dataclass(frozen=True)
 class Ball:
     """A solid sphere (a disc in 2D) of ``radius`` [m] about ``centre`` [m]."""
 
-    centre: tuple
+    centre: tuple[float, ...]
     radius: float
 
 
@@ -48,7 +48,7 @@ class Tube:
     """
 
     axis: int
-    centre: tuple
+    centre: tuple[float, float]
     radius: float
 
 
@@ -60,12 +60,12 @@ class Domain:
     box is the period. Along a non-periodic axis the fluid must be bounded by solids.
     """
 
-    lower: tuple
-    length: tuple
-    periodic: tuple
-    solids: tuple = field(default=())
+    lower: tuple[float, ...]
+    length: tuple[float, ...]
+    periodic: tuple[bool, ...]
+    solids: tuple[Plane | Ball | Tube, ...] = field(default=())
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         dim = len(self.lower)
         if dim not in (2, 3):
             raise ValueError(f"the domain must be 2D or 3D, got {dim} coordinates in lower")
@@ -86,15 +86,16 @@ class Domain:
                 raise ValueError("a plane normal must be non-zero")
 
     @property
-    def dim(self):
+    def dim(self) -> int:
+        """Number of space dimensions, 2 or 3."""
         return len(self.lower)
 
     @property
-    def volume(self):
+    def volume(self) -> float:
         """Box volume [m^dim]: the cell volume that superficial velocities refer to."""
         return float(np.prod(self.length))
 
-    def arrays(self):
+    def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Flat arrays for the numba kernels: lower, length, periodic, kind, params."""
         dim = self.dim
         kind = np.empty(len(self.solids), dtype=np.int64)
@@ -121,7 +122,8 @@ class Domain:
 
 
 @njit(cache=True)
-def solid_distance(x, k, kind, params, box_length, periodic, normal):
+def solid_distance(x: np.ndarray, k: int, kind: np.ndarray, params: np.ndarray,
+                   box_length: np.ndarray, periodic: np.ndarray, normal: np.ndarray) -> float:
     """Signed distance of point ``x`` from solid ``k``; writes the unit normal into ``normal``.
 
     The normal points into the fluid. Ball centres are taken at their nearest periodic image.
@@ -165,7 +167,8 @@ def solid_distance(x, k, kind, params, box_length, periodic, normal):
 
 
 @njit(cache=True)
-def mirror_volume_ratio(k, kind, params, distance, dim):
+def mirror_volume_ratio(k: int, kind: np.ndarray, params: np.ndarray, distance: float,
+                        dim: int) -> float:
     """Ratio of the volume element at the mirror image to that at the fluid point.
 
     Reflecting a layer at distance d through a curved surface compresses it (inside a
@@ -189,7 +192,8 @@ def mirror_volume_ratio(k, kind, params, distance, dim):
 
 
 @njit(cache=True)
-def nearest_solid(x, kind, params, box_length, periodic, normal):
+def nearest_solid(x: np.ndarray, kind: np.ndarray, params: np.ndarray, box_length: np.ndarray,
+                  periodic: np.ndarray, normal: np.ndarray) -> tuple[float, int]:
     """Distance to the nearest solid and its index (-1 and +inf when there is none)."""
     best = np.inf
     best_k = -1
@@ -204,7 +208,8 @@ def nearest_solid(x, kind, params, box_length, periodic, normal):
 
 
 @njit(cache=True)
-def signed_distances(points, kind, params, box_length, periodic):
+def signed_distances(points: np.ndarray, kind: np.ndarray, params: np.ndarray,
+                     box_length: np.ndarray, periodic: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Distance of each point to its nearest solid and that solid's index."""
     n, dim = points.shape
     phi = np.full(n, np.inf)
@@ -216,7 +221,8 @@ def signed_distances(points, kind, params, box_length, periodic):
 
 
 @njit(cache=True)
-def keep_off_solids(points, kind, params, box_length, periodic, min_distance):
+def keep_off_solids(points: np.ndarray, kind: np.ndarray, params: np.ndarray,
+                    box_length: np.ndarray, periodic: np.ndarray, min_distance: float) -> int:
     """Move each point that lies closer than ``min_distance`` to a solid out along that
     solid's normal to ``min_distance``, in place; returns how many were moved."""
     n, dim = points.shape

@@ -39,7 +39,8 @@ class PressureSolveError(RuntimeError):
 
 @dataclass
 class PressureSolve:
-    """Outcome of one PPE solve."""
+    """Outcome of one PPE solve: the raw (zero-mean, before any gauge shift) pressure [Pa],
+    the BiCGSTAB iterations taken and the final residual relative to the right-hand side."""
 
     pressure: np.ndarray
     iterations: int
@@ -67,7 +68,8 @@ def _compact_fill(row_ptr, row_end, cols, vals, new_ptr, new_cols, new_vals):
                 q += 1
 
 
-def compact_csr(row_ptr, cols, vals, row_end=None):
+def compact_csr(row_ptr: np.ndarray, cols: np.ndarray, vals: np.ndarray,
+                row_end: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Plain CSR without explicit zeros (each row's first entry, the diagonal, kept).
 
     ``row_end`` given: row i is ``cols[row_ptr[i]:row_end[i]]``, the slotted layout of
@@ -174,8 +176,9 @@ def _bicgstab(row_ptr, row_end, cols, vals, shift, inv_diag, b, x, atol, maxiter
     return maxiter + 1, np.sqrt(rr)
 
 
-def solve_pressure(row_ptr, cols, vals, rhs, x0, rtol, maxiter, preconditioner="jacobi",
-                   rhs_scale=0.0, row_end=None):
+def solve_pressure(row_ptr: np.ndarray, cols: np.ndarray, vals: np.ndarray, rhs: np.ndarray,
+                   x0: np.ndarray, rtol: float, maxiter: int, preconditioner: str = "jacobi",
+                   rhs_scale: float = 0.0, row_end: np.ndarray | None = None) -> PressureSolve:
     """Solve the singular PPE for the zero-mean pressure; see the module docstring.
 
     ``row_ptr, cols, vals`` are CSR arrays with each row's diagonal entry first (the

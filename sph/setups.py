@@ -2,10 +2,14 @@
 configured :class:`~sph.solver.Simulation` (SI units throughout).
 
 They are the solver-level definitions of the runs; the validation harness wraps them as
-cases, and the benchmarks and tests call them directly.
+cases, and the benchmarks and tests call them directly. The keyword arguments ``**params``
+of each are :class:`~sph.parameters.SPHParameters` fields (``particle_spacing`` excepted:
+each setup derives it from its resolution argument).
 """
 
 import math
+from collections.abc import Iterable
+from typing import Any
 
 import numpy as np
 
@@ -14,7 +18,8 @@ from .parameters import FluidProperties, SPHParameters
 from .solver import Simulation
 
 
-def taylor_green(nx, reynolds=100.0, box_length=1.0, velocity=1.0, density=1.0, **params):
+def taylor_green(nx: int, reynolds: float = 100.0, box_length: float = 1.0, velocity: float = 1.0,
+                 density: float = 1.0, **params: Any) -> Simulation:
     """The 2D Taylor-Green vortex on a periodic square, ``nx`` particles along a side.
 
     u = -U cos(2 pi x / L) sin(2 pi y / L), v = U sin(2 pi x / L) cos(2 pi y / L) at t = 0,
@@ -39,13 +44,14 @@ def taylor_green(nx, reynolds=100.0, box_length=1.0, velocity=1.0, density=1.0, 
                       velocity_scale=velocity, initial_velocity=initial)
 
 
-def taylor_green_decay_rate(reynolds, box_length=1.0, velocity=1.0):
+def taylor_green_decay_rate(reynolds: float, box_length: float = 1.0, velocity: float = 1.0) -> float:
     """b in u ~ exp(b t): -8 pi^2 nu / L^2 = -8 pi^2 U / (L Re) [1/s]."""
     return -8 * math.pi ** 2 * velocity / (box_length * reynolds)
 
 
-def plane_channel(n_across, height=1e-3, body_acceleration=1e-4, density=1000.0,
-                  viscosity=1e-3, dim=2, periodic_length_cells=12, **params):
+def plane_channel(n_across: int, height: float = 1e-3, body_acceleration: float = 1e-4,
+                  density: float = 1000.0, viscosity: float = 1e-3, dim: int = 2,
+                  periodic_length_cells: int = 12, **params: Any) -> Simulation:
     """Plane Poiseuille start-up: walls at y = 0 and y = height, periodic along x (and z).
 
     ``n_across`` particles across the channel; the periodic length is
@@ -75,10 +81,11 @@ def plane_channel(n_across, height=1e-3, body_acceleration=1e-4, density=1000.0,
                       SPHParameters(spacing, **params), g, velocity_scale=peak)
 
 
-def sphere_in_periodic_cell(n_across, cell_length=200e-6, sphere_diameter=100e-6,
-                            reynolds=0.01, density=1000.0, viscosity=1e-3,
-                            expected_drag_factor=2.8419, hold_flow_rate=False, spheres_per_side=1,
-                            **params):
+def sphere_in_periodic_cell(n_across: int, cell_length: float = 200e-6,
+                            sphere_diameter: float = 100e-6, reynolds: float = 0.01,
+                            density: float = 1000.0, viscosity: float = 1e-3,
+                            expected_drag_factor: float = 2.8419, hold_flow_rate: bool = False,
+                            spheres_per_side: int = 1, **params: Any) -> Simulation:
     """The seed's Table 1 benchmark: a sphere in a triply periodic cube, body-force driven.
 
     ``n_across`` particles along the cell edge (the seed's L0 = 6.25 um is n = 32). The body
@@ -118,8 +125,11 @@ def sphere_in_periodic_cell(n_across, cell_length=200e-6, sphere_diameter=100e-6
                       target_superficial_velocity=speed if hold_flow_rate else None)
 
 
-def tube_segment(n_across, tube_diameter, length, spheres=(), density=1000.0, viscosity=1e-3,
-                 body_acceleration=1e-2, velocity_scale=None, **params):
+def tube_segment(n_across: int, tube_diameter: float, length: float,
+                 spheres: Iterable[tuple[float, float, float, float]] = (),
+                 density: float = 1000.0, viscosity: float = 1e-3,
+                 body_acceleration: float = 1e-2, velocity_scale: float | None = None,
+                 **params: Any) -> Simulation:
     """Flow along z in a tube of ``tube_diameter``, periodic over ``length``, with solid balls.
 
     ``spheres`` is an iterable of (x, y, z, radius) with the tube axis at x = y = D/2.

@@ -19,6 +19,10 @@ step from t to t + dt:
 
 With ``SPHParameters.fixed_particles`` (creeping flow only) steps 5 and 6 and the eq-30
 repulsion are skipped and r* = r: the particles stay where the initial relaxation put them.
+
+The solids enter every kernel sum through the wall particles of a
+:class:`~sph.wall_models.WallModel` (``SPHParameters.wall_model``: the seed's mirrors or
+fixed dummies), which the scheme composes without knowing which one it has.
 """
 
 from __future__ import annotations
@@ -31,7 +35,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import operators as ops
-from .geometry import BALL, Domain, keep_off_solids, signed_distances
+from .geometry import BALL, Ball, Domain, Tube, keep_off_solids, signed_distances
 from .kernels import SUPPORT_RADIUS, kernel_code
 from .neighbours import neighbour_lists
 from .parameters import FluidProperties, SPHParameters, time_step_limits
@@ -261,13 +265,13 @@ class Simulation:
     # -- set-up -----------------------------------------------------------------------
     def _check_solids_fit(self) -> None:
         for s in self.domain.solids:
-            if hasattr(s, "centre") and hasattr(s, "radius") and not hasattr(s, "axis"):
+            if isinstance(s, Ball):
                 for a in range(self.dim):
                     if self.periodic[a] and 2 * s.radius > self.length[a]:
                         raise ValueError(
                             f"a ball of radius {s.radius:g} m does not fit the cell: its "
                             f"diameter exceeds the period length[{a}] = {self.length[a]:g} m")
-            if hasattr(s, "axis"):
+            if isinstance(s, Tube):
                 for a in range(3):
                     if a != s.axis and 2 * s.radius > self.length[a] * (1 + 1e-12):
                         raise ValueError(
@@ -524,9 +528,10 @@ class Simulation:
         0.75-0.81 rho0 on the seed's sphere cell, and the viscous coupling to the mirrors
         across the empty shell is too weak, which lowers the drag. Shifting without flow
         (dr = -D grad C with D = ``diffusion_number`` h^2 per iteration, each shift capped at
-        0.05 h, mirrors following their parents, no particle inside the eq-30 radius of a
-        surface point or nearer than half ``wall_gap`` L0 to a solid) fills the shell. It stops when the largest
-        shift falls below ``tolerance`` h. Measured on the sphere cell at n = 20: the
+        0.05 h, the wall particles those of the wall model at each iteration, no particle
+        inside the eq-30 radius of a surface point with mirror walls, none nearer than half
+        ``wall_gap`` L0 to a solid) fills the shell. It stops when the largest shift falls
+        below ``tolerance`` h. Measured on the sphere cell at n = 20: the
         first-layer density goes 0.81 -> 0.98 rho0 (the bulk 0.99 -> 0.98, the fluid
         volume being fixed), the largest shift is 7e-4 h after 50 iterations.
 

@@ -26,20 +26,26 @@ step then amplifies the velocity instead of projecting it (see validation/bed_ru
 Fixed dummies fill the support whatever the width of the pore. With them the eq-30
 repulsion acts from the dummies (``operators.wall_particle_repulsion``) and the surface
 points serve only as quadrature points for the traction.
+
+This module holds the geometry kernels; :mod:`sph.wall_models` composes them into the two
+wall models the solver runs with.
 """
 
 import math
 
 import numpy as np
+import scipy.sparse
 from numba import njit
 
-from .geometry import BALL, PLANE, TUBE, mirror_volume_ratio, solid_distance
+from .geometry import BALL, PLANE, TUBE, Domain, mirror_volume_ratio, solid_distance
 from .kernels import kernel_w
 from .neighbours import minimum_image, neighbour_lists
 
 
 @njit(cache=True)
-def mirror_pairs(x_fluid, kind, params, box_length, periodic, band):
+def mirror_pairs(x_fluid: np.ndarray, kind: np.ndarray, params: np.ndarray,
+                 box_length: np.ndarray, periodic: np.ndarray,
+                 band: float) -> tuple[np.ndarray, np.ndarray]:
     """(parent, solid) index pairs: every fluid particle closer than ``band`` to a solid."""
     n, dim = x_fluid.shape
     ns = kind.shape[0]
@@ -64,8 +70,10 @@ def mirror_pairs(x_fluid, kind, params, box_length, periodic, band):
 
 
 @njit(cache=True)
-def place_mirrors(x_fluid, parent, solid, kind, params, box_lower, box_length, periodic,
-                  x_mirror, normal_mirror, volume_ratio):
+def place_mirrors(x_fluid: np.ndarray, parent: np.ndarray, solid: np.ndarray, kind: np.ndarray,
+                  params: np.ndarray, box_lower: np.ndarray, box_length: np.ndarray,
+                  periodic: np.ndarray, x_mirror: np.ndarray, normal_mirror: np.ndarray,
+                  volume_ratio: np.ndarray) -> None:
     """Positions of the mirrors x_m = x_p - 2 phi n, their reflection normals and volume ratios."""
     dim = x_fluid.shape[1]
     normal = np.empty(dim)
@@ -83,7 +91,8 @@ def place_mirrors(x_fluid, parent, solid, kind, params, box_lower, box_length, p
 
 
 @njit(cache=True)
-def mirror_stress(mu_grad_fluid, parent, normal_mirror, tau_mirror):
+def mirror_stress(mu_grad_fluid: np.ndarray, parent: np.ndarray, normal_mirror: np.ndarray,
+                  tau_mirror: np.ndarray) -> None:
     """Viscous stress at the mirror particles from their parents' velocity gradients.
 
     The image of a velocity field v through a surface with reflection R = I - 2 n n^T,
@@ -110,7 +119,8 @@ def mirror_stress(mu_grad_fluid, parent, normal_mirror, tau_mirror):
                 tau_mirror[m, a, b] = -(g[a, b] + g[b, a])
 
 
-def surface_points(domain, spacing):
+def surface_points(domain: Domain,
+                   spacing: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Type-2 particles: points on each solid surface inside the box, about ``spacing`` apart.
 
     Returns (points (n, dim), area (n,) [m^(dim-1)], solid index (n,), outward normal into
@@ -234,7 +244,8 @@ def _classify_wall_points(points, kind, params, box_lower, box_length, periodic,
                 image[i, a] = y
 
 
-def dummy_wall_particles(domain, spacing, band):
+def dummy_wall_particles(domain: Domain, spacing: float,
+                         band: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Fixed dummy particles: the fluid's lattice (cell centres, spacing L0) continued
     through the solids, kept where it lies inside a solid less than ``band`` deep.
 
@@ -281,7 +292,9 @@ def _nearest_in_rows(queries, points, indptr, indices, box_length, periodic, out
                 out[i] = j
 
 
-def dummy_parents(x_fluid, dummies, images, box_lower, box_length, periodic, cutoff):
+def dummy_parents(x_fluid: np.ndarray, dummies: np.ndarray, images: np.ndarray,
+                  box_lower: np.ndarray, box_length: np.ndarray, periodic: np.ndarray,
+                  cutoff: float) -> np.ndarray:
     """Parent of each dummy: the fluid particle nearest its image point within ``cutoff``,
     else the one nearest the dummy itself within ``cutoff``, else -1 (no fluid particle is
     within ``cutoff`` of it, so it is in no fluid particle's neighbour list)."""
@@ -316,7 +329,10 @@ def _shepard_rows(queries, points, indptr, indices, box_length, periodic, kernel
                 weights[p] /= total
 
 
-def dummy_image_interpolation(x_fluid, images, parent, box_lower, box_length, periodic, kernel, h, cutoff):
+def dummy_image_interpolation(x_fluid: np.ndarray, images: np.ndarray, parent: np.ndarray,
+                              box_lower: np.ndarray, box_length: np.ndarray,
+                              periodic: np.ndarray, kernel: int, h: float,
+                              cutoff: float) -> scipy.sparse.csr_matrix:
     """Sparse map from the fluid velocities to the velocity field at the dummies' images.
 
     Row d holds the Shepard weights W(x*_d - x_f) / sum_f W(x*_d - x_f) of the fluid
@@ -331,8 +347,6 @@ def dummy_image_interpolation(x_fluid, images, parent, box_lower, box_length, pe
     A row with no fluid in reach keeps its ``parent`` (weight 1; -1: an empty row).
     Returns a ``scipy.sparse.csr_matrix`` of shape (len(images), len(x_fluid)).
     """
-    import scipy.sparse
-
     n_fluid = x_fluid.shape[0]
     if images.shape[0] == 0 or n_fluid == 0:
         return scipy.sparse.csr_matrix((images.shape[0], n_fluid))
