@@ -1,7 +1,8 @@
 """Incompressible SPH (projection method) for creeping flow in periodic cells and beds.
 
 The solver of Navvab Kashani et al. (seed paper, section 2): quintic spline kernel,
-Shao-Lo pressure Poisson equation, mirror (type 1) and repulsive (type 2) wall particles.
+Shao-Lo pressure Poisson equation, mirror (type 1) and repulsive (type 2) wall particles,
+or fixed dummy wall particles instead of the mirrors (:mod:`sph.wall_models`).
 Hot loops are numba functions over flat arrays; this package never imports ``validation``
 or ``reference``.
 """

@@ -1,15 +1,23 @@
 """Output of particle fields for ParaView (VTK through meshio) and for pandas (CSV)."""
 
+from __future__ import annotations
+
+from os import PathLike
+from typing import TYPE_CHECKING
+
 import numpy as np
 
+if TYPE_CHECKING:
+    from .solver import State
 
-def _points3(positions):
+
+def _points3(positions: np.ndarray) -> np.ndarray:
     if positions.shape[1] == 3:
         return positions
     return np.column_stack([positions, np.zeros(len(positions))])
 
 
-def write_particles_vtk(path, state):
+def write_particles_vtk(path: str | PathLike, state: State) -> None:
     """Write the fluid particles of a :class:`~sph.solver.State` as VTK vertices."""
     import meshio
 
@@ -21,7 +29,7 @@ def write_particles_vtk(path, state):
     mesh.write(str(path))
 
 
-def write_particles_csv(path, state):
+def write_particles_csv(path: str | PathLike, state: State) -> None:
     """Write positions, velocities, pressure and density, one particle per row."""
     import pandas as pd
 

@@ -140,7 +140,7 @@ def kernel_dwdr(kernel, r, h, dim):
     return kernel_sigma(kernel, h, dim) / h * kernel_shape_dq(kernel, r / h, dim)
 
 
-def kernel_code(name):
+def kernel_code(name: str) -> int:
     """Kernel code for a kernel name, ``'quintic'`` or ``'wendland_c2'``."""
     try:
         return KERNEL_CODES[name]
@@ -150,7 +150,7 @@ def kernel_code(name):
         ) from None
 
 
-def support_radius(name, smoothing_length):
+def support_radius(name: str, smoothing_length: float) -> float:
     """Radius beyond which the kernel vanishes [m].
 
     >>> support_radius("quintic", 1.0)
@@ -159,7 +159,8 @@ def support_radius(name, smoothing_length):
     return SUPPORT_RADIUS[kernel_code(name)] * smoothing_length
 
 
-def evaluate(name, r, smoothing_length, dim):
+def evaluate(name: str, r: np.ndarray, smoothing_length: float,
+             dim: int) -> tuple[np.ndarray, np.ndarray]:
     """Vectorised W and dW/dr for plotting and tests: returns two arrays like ``r``.
 
     >>> w, dw = evaluate("quintic", np.array([0.0, 3.0]), 1.0, 3)
@@ -177,7 +178,7 @@ def evaluate(name, r, smoothing_length, dim):
     return w, dw
 
 
-def gradient(name, separation, smoothing_length):
+def gradient(name: str, separation: np.ndarray, smoothing_length: float) -> np.ndarray:
     """grad_i W(|x_i - x_j|, h) for separations x_i - x_j given as an (n, dim) array.
 
     >>> g = gradient("quintic", np.array([[1.0, 0.0]]), 1.0)

@@ -225,7 +225,9 @@ def _gather_chunks(buffer, used, bounds, indptr, indices):
             indices[start + k] = buffer[c, k]
 
 
-def neighbour_lists(points, box_lo, box_length, periodic, cutoff, queries=None, n_self=None):
+def neighbour_lists(points: np.ndarray, box_lo: np.ndarray, box_length: np.ndarray,
+                    periodic: np.ndarray, cutoff: float, queries: np.ndarray | None = None,
+                    n_self: int | None = None) -> tuple[np.ndarray, np.ndarray]:
     """All points within ``cutoff`` of each query point, as CSR arrays (indptr, indices).
 
     ``points`` and ``queries`` are (n, dim) arrays; without ``queries`` the points query

@@ -66,7 +66,8 @@ def _forward_fill(n_fluid, indptr, indices, ptr, idx):
                 q += 1
 
 
-def half_list(n_fluid, indptr, indices, chunks=None):
+def half_list(n_fluid: int, indptr: np.ndarray, indices: np.ndarray,
+              chunks: int | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The pairs of a neighbour list once each, for the operators that are sums over pairs.
 
     Row i keeps its neighbours j > i: each fluid-fluid pair once, and every wall (mirror or
@@ -287,8 +288,11 @@ def pressure_acceleration(n_fluid, x, pressure, mass, rho, ptr, idx, bounds, box
     return acc
 
 
-def pressure_acceleration_difference(n_fluid, x, pressure, mass, rho, ptr, idx, bounds,
-                                     box_length, periodic, kernel, h):
+def pressure_acceleration_difference(n_fluid: int, x: np.ndarray, pressure: np.ndarray,
+                                     mass: np.ndarray, rho: np.ndarray, ptr: np.ndarray,
+                                     idx: np.ndarray, bounds: np.ndarray,
+                                     box_length: np.ndarray, periodic: np.ndarray, kernel: int,
+                                     h: float) -> np.ndarray:
     """:func:`pressure_acceleration` in its difference form."""
     return pressure_acceleration(n_fluid, x, pressure, mass, rho, ptr, idx, bounds, box_length,
                                  periodic, kernel, h, True)
@@ -335,8 +339,11 @@ def _poisson_fill(n_fluid, x, v, mass, rho, parent_of, indptr, indices, box_leng
         div[i] = rho[i] * s
 
 
-def poisson_system(n_fluid, x, v, mass, rho, parent_of, indptr, indices, box_length, periodic,
-                   kernel, h, eta, buffers=None):
+def poisson_system(n_fluid: int, x: np.ndarray, v: np.ndarray, mass: np.ndarray, rho: np.ndarray,
+                   parent_of: np.ndarray, indptr: np.ndarray, indices: np.ndarray,
+                   box_length: np.ndarray, periodic: np.ndarray, kernel: int, h: float,
+                   eta: float, buffers: tuple[np.ndarray, np.ndarray] | None = None
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Matrix of minus the Shao & Lo (2003) Laplacian (eq 27) and div v (eq 28), one pass.
 
     Returns (row_ptr, row_end, cols, vals, div): the matrix over the fluid pressures with
@@ -368,8 +375,10 @@ def poisson_system(n_fluid, x, v, mass, rho, parent_of, indptr, indices, box_len
     return row_ptr, row_end, cols, vals, div
 
 
-def pressure_poisson_matrix(n_fluid, x, mass, rho, parent_of, indptr, indices, box_length,
-                            periodic, kernel, h, eta):
+def pressure_poisson_matrix(n_fluid: int, x: np.ndarray, mass: np.ndarray, rho: np.ndarray,
+                            parent_of: np.ndarray, indptr: np.ndarray, indices: np.ndarray,
+                            box_length: np.ndarray, periodic: np.ndarray, kernel: int, h: float,
+                            eta: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Plain CSR arrays (row_ptr, cols, vals) of minus the Shao-Lo Laplacian alone."""
     from .ppe import compact_csr
 
