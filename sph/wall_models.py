@@ -69,9 +69,10 @@ class WallModel(ABC):
     def rebuild(self, x_fluid: np.ndarray, band: float, skin: float) -> None:
         """Choose the wall particles that fluid particles at ``x_fluid`` (n, dim) [m] reach.
 
-        ``band`` [m]: the neighbour cut-off (kernel support plus skin); every wall particle
-        within it of a fluid particle is kept. ``skin`` [m]: the neighbour-list skin, for
-        any list the model keeps of its own.
+        ``band`` [m]: the neighbour cut-off (kernel support plus skin); the wall particles
+        kept are all those that may lie within it of a fluid particle while the lists
+        hold. ``skin`` [m]: the neighbour-list skin, for any list the model keeps of its
+        own.
         """
 
     @abstractmethod
