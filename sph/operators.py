@@ -20,7 +20,7 @@ from .neighbours import minimum_image
 
 
 @njit(cache=True, inline="always")
-def _pair(x, i, j, box_length, periodic):
+def pair_separation(x, i, j, box_length, periodic):
     """x_i - x_j (minimum image) as three components, unused ones zero, and its square.
 
     Unrolled over the axes rather than looping over ``dim``: the loop and its scratch
@@ -38,7 +38,7 @@ def _pair(x, i, j, box_length, periodic):
 
 
 @njit(cache=True, inline="always")
-def _grad_factor(kernel, r, inv_h, sigma_h, dim):
+def kernel_gradient_factor(kernel, r, inv_h, sigma_h, dim):
     """(dW/dr) / r, so that grad_i W_ij = factor * (x_i - x_j); sigma_h = sigma / h.
 
     Zero for r = 0 (dW/dr vanishes there; the guard keeps 0/0 out) and beyond the support.
@@ -66,7 +66,8 @@ def _forward_fill(n_fluid, indptr, indices, ptr, idx):
                 q += 1
 
 
-def half_list(n_fluid, indptr, indices, chunks=None):
+def half_list(n_fluid: int, indptr: np.ndarray, indices: np.ndarray,
+              chunks: int | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The pairs of a neighbour list once each, for the operators that are sums over pairs.
 
     Row i keeps its neighbours j > i: each fluid-fluid pair once, and every wall (mirror or
@@ -123,7 +124,7 @@ def density_summation(n_fluid, x, mass, ptr, idx, bounds, box_length, periodic, 
             s = 0.0
             for p in range(ptr[i], ptr[i + 1]):
                 j = idx[p]
-                _, _, _, r2 = _pair(x, i, j, box_length, periodic)
+                _, _, _, r2 = pair_separation(x, i, j, box_length, periodic)
                 w = kernel_shape(kernel, np.sqrt(r2) * inv_h, dim)
                 s += mass[j] * w
                 if j < n_fluid:
@@ -152,8 +153,8 @@ def velocity_gradient(n_fluid, x, v, mass, rho, indptr, indices, box_length, per
         d = np.empty(3)
         for p in range(indptr[i], indptr[i + 1]):
             j = indices[p]
-            d[0], d[1], d[2], r2 = _pair(x, i, j, box_length, periodic)
-            f = mass[j] / rho[j] * _grad_factor(kernel, np.sqrt(r2), inv_h, sigma_h, dim)
+            d[0], d[1], d[2], r2 = pair_separation(x, i, j, box_length, periodic)
+            f = mass[j] / rho[j] * kernel_gradient_factor(kernel, np.sqrt(r2), inv_h, sigma_h, dim)
             for a in range(dim):
                 fv = f * (v[i, a] - v[j, a])
                 for b in range(dim):
@@ -174,8 +175,8 @@ def stress_divergence(n_fluid, x, tau, mass, rho, indptr, indices, box_length, p
         ri = 1.0 / (rho[i] * rho[i])
         for p in range(indptr[i], indptr[i + 1]):
             j = indices[p]
-            d[0], d[1], d[2], r2 = _pair(x, i, j, box_length, periodic)
-            f = mass[j] * _grad_factor(kernel, np.sqrt(r2), inv_h, sigma_h, dim)
+            d[0], d[1], d[2], r2 = pair_separation(x, i, j, box_length, periodic)
+            f = mass[j] * kernel_gradient_factor(kernel, np.sqrt(r2), inv_h, sigma_h, dim)
             rj = 1.0 / (rho[j] * rho[j])
             for a in range(dim):
                 s = 0.0
@@ -202,10 +203,10 @@ def morris_viscous_acceleration(n_fluid, x, v, mass, rho, ptr, idx, bounds, box_
         for i in range(bounds[c], bounds[c + 1]):
             for p in range(ptr[i], ptr[i + 1]):
                 j = idx[p]
-                _, _, _, r2 = _pair(x, i, j, box_length, periodic)
+                _, _, _, r2 = pair_separation(x, i, j, box_length, periodic)
                 # r_ij . grad_i W = r dW/dr; the pair factor is symmetric in i and j
-                k = 2.0 * viscosity * r2 * _grad_factor(kernel, np.sqrt(r2), inv_h, sigma_h,
-                                                        dim)
+                k = 2.0 * viscosity * r2 * kernel_gradient_factor(kernel, np.sqrt(r2), inv_h,
+                                                                  sigma_h, dim)
                 k /= rho[i] * rho[j] * (r2 + eta2)
                 kj = mass[j] * k
                 for a in range(dim):
@@ -235,8 +236,8 @@ def velocity_divergence(n_fluid, x, v, mass, rho, indptr, indices, box_length, p
         ri = 1.0 / (rho[i] * rho[i])
         for p in range(indptr[i], indptr[i + 1]):
             j = indices[p]
-            d[0], d[1], d[2], r2 = _pair(x, i, j, box_length, periodic)
-            f = mass[j] * _grad_factor(kernel, np.sqrt(r2), inv_h, sigma_h, dim)
+            d[0], d[1], d[2], r2 = pair_separation(x, i, j, box_length, periodic)
+            f = mass[j] * kernel_gradient_factor(kernel, np.sqrt(r2), inv_h, sigma_h, dim)
             rj = 1.0 / (rho[j] * rho[j])
             for a in range(dim):
                 s += f * (v[j, a] * rj + v[i, a] * ri) * d[a]
@@ -267,8 +268,8 @@ def pressure_acceleration(n_fluid, x, pressure, mass, rho, ptr, idx, bounds, box
             pi = pressure[i] / (rho[i] * rho[i])
             for p in range(ptr[i], ptr[i + 1]):
                 j = idx[p]
-                d[0], d[1], d[2], r2 = _pair(x, i, j, box_length, periodic)
-                f = _grad_factor(kernel, np.sqrt(r2), inv_h, sigma_h, dim)
+                d[0], d[1], d[2], r2 = pair_separation(x, i, j, box_length, periodic)
+                f = kernel_gradient_factor(kernel, np.sqrt(r2), inv_h, sigma_h, dim)
                 if difference:
                     k = f * (pressure[j] - pressure[i]) / (rho[i] * rho[j])
                 else:
@@ -287,8 +288,11 @@ def pressure_acceleration(n_fluid, x, pressure, mass, rho, ptr, idx, bounds, box
     return acc
 
 
-def pressure_acceleration_difference(n_fluid, x, pressure, mass, rho, ptr, idx, bounds,
-                                     box_length, periodic, kernel, h):
+def pressure_acceleration_difference(n_fluid: int, x: np.ndarray, pressure: np.ndarray,
+                                     mass: np.ndarray, rho: np.ndarray, ptr: np.ndarray,
+                                     idx: np.ndarray, bounds: np.ndarray,
+                                     box_length: np.ndarray, periodic: np.ndarray, kernel: int,
+                                     h: float) -> np.ndarray:
     """:func:`pressure_acceleration` in its difference form."""
     return pressure_acceleration(n_fluid, x, pressure, mass, rho, ptr, idx, bounds, box_length,
                                  periodic, kernel, h, True)
@@ -313,10 +317,10 @@ def _poisson_fill(n_fluid, x, v, mass, rho, parent_of, indptr, indices, box_leng
         ri = 1.0 / (rho[i] * rho[i])
         for p in range(indptr[i], indptr[i + 1]):
             j = indices[p]
-            d[0], d[1], d[2], r2 = _pair(x, i, j, box_length, periodic)
+            d[0], d[1], d[2], r2 = pair_separation(x, i, j, box_length, periodic)
             if r2 >= cut2 or r2 == 0.0:
                 continue  # a stored zero would cost every matrix-vector product
-            f = mass[j] * _grad_factor(kernel, np.sqrt(r2), inv_h, sigma_h, dim)
+            f = mass[j] * kernel_gradient_factor(kernel, np.sqrt(r2), inv_h, sigma_h, dim)
             rj = 1.0 / (rho[j] * rho[j])
             for a in range(dim):
                 s += f * (v[j, a] * rj + v[i, a] * ri) * d[a]
@@ -335,8 +339,11 @@ def _poisson_fill(n_fluid, x, v, mass, rho, parent_of, indptr, indices, box_leng
         div[i] = rho[i] * s
 
 
-def poisson_system(n_fluid, x, v, mass, rho, parent_of, indptr, indices, box_length, periodic,
-                   kernel, h, eta, buffers=None):
+def poisson_system(n_fluid: int, x: np.ndarray, v: np.ndarray, mass: np.ndarray, rho: np.ndarray,
+                   parent_of: np.ndarray, indptr: np.ndarray, indices: np.ndarray,
+                   box_length: np.ndarray, periodic: np.ndarray, kernel: int, h: float,
+                   eta: float, buffers: tuple[np.ndarray, np.ndarray] | None = None
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Matrix of minus the Shao & Lo (2003) Laplacian (eq 27) and div v (eq 28), one pass.
 
     Returns (row_ptr, row_end, cols, vals, div): the matrix over the fluid pressures with
@@ -368,8 +375,10 @@ def poisson_system(n_fluid, x, v, mass, rho, parent_of, indptr, indices, box_len
     return row_ptr, row_end, cols, vals, div
 
 
-def pressure_poisson_matrix(n_fluid, x, mass, rho, parent_of, indptr, indices, box_length,
-                            periodic, kernel, h, eta):
+def pressure_poisson_matrix(n_fluid: int, x: np.ndarray, mass: np.ndarray, rho: np.ndarray,
+                            parent_of: np.ndarray, indptr: np.ndarray, indices: np.ndarray,
+                            box_length: np.ndarray, periodic: np.ndarray, kernel: int, h: float,
+                            eta: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Plain CSR arrays (row_ptr, cols, vals) of minus the Shao-Lo Laplacian alone."""
     from .ppe import compact_csr
 
@@ -454,7 +463,7 @@ def wall_particle_repulsion(n_fluid, x, indptr, indices, box_length, periodic, s
             j = indices[p]
             if j < n_fluid:
                 continue
-            d[0], d[1], d[2], r2 = _pair(x, i, j, box_length, periodic)
+            d[0], d[1], d[2], r2 = pair_separation(x, i, j, box_length, periodic)
             mag = _eq30_factor(r2, spacing, strength)
             for a in range(dim):
                 acc[i, a] += mag * d[a]
@@ -476,7 +485,7 @@ def shepard_interpolate(queries, x, values, mass, rho, indptr, indices, box_leng
         for p in range(indptr[i], indptr[i + 1]):
             j = indices[p]
             r2 = 0.0
-            for a in range(dim):  # queries and x differ: _pair takes one array
+            for a in range(dim):  # queries and x differ: pair_separation takes one array
                 d = minimum_image(queries[i, a] - x[j, a], box_length[a], periodic[a])
                 r2 += d * d
             w = mass[j] / rho[j] * sigma * kernel_shape(kernel, np.sqrt(r2) * inv_h, dim)
