@@ -91,7 +91,7 @@ def sphere_in_periodic_cell(n_across: int, cell_length: float = 200e-6,
     ``n_across`` particles along the cell edge (the seed's L0 = 6.25 um is n = 32). The body
     force is chosen so that the superficial velocity is the one of ``reynolds`` (based on
     the sphere diameter) if the dimensionless drag is ``expected_drag_factor``:
-    rho g = K 6 pi mu a U / L^3 (REFERENCES.md; K = 2.8419 at c = pi/48). With
+    rho g = K 6 pi mu a U / L^3 (docs/reference-facts.md; K = 2.8419 at c = pi/48). With
     ``hold_flow_rate`` the superficial velocity is held at that of ``reynolds`` exactly and
     the body force follows (``Simulation(target_superficial_velocity=...)``), which
     removes the slow k / nu approach of the mean flow.
