@@ -9,12 +9,19 @@ solver), :mod:`reference.cases` (the cases and their result dataclasses),
 This package never imports ``validation`` or ``sph``.
 """
 
+import importlib.metadata
+
+try:  # the installed distribution's version; a bare source tree has none
+    __version__ = importlib.metadata.version("mpbed-vv")
+except importlib.metadata.PackageNotFoundError:
+    __version__ = "0+unknown"
+
 from .bed import PackedTubeResult, solve_packed_tube
 from .cases import (ChannelResult, CylinderArrayResult, SphereArrayResult,
                     solve_cylinder_array, solve_duct, solve_pipe, solve_plane_channel,
                     solve_sphere_array)
 from .meshes import MeshGenerationError
 
-__all__ = ["PackedTubeResult", "solve_packed_tube", "ChannelResult", "CylinderArrayResult", "SphereArrayResult",
+__all__ = ["__version__", "PackedTubeResult", "solve_packed_tube", "ChannelResult", "CylinderArrayResult", "SphereArrayResult",
            "MeshGenerationError", "solve_cylinder_array", "solve_duct", "solve_pipe",
            "solve_plane_channel", "solve_sphere_array"]

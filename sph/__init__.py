@@ -6,6 +6,7 @@ Hot loops are numba functions over flat arrays; this package never imports ``val
 or ``reference``.
 """
 
+import importlib.metadata
 import os
 
 # numba's OpenMP threads spin-wait between parallel regions, and a step has a few hundred
@@ -18,3 +19,8 @@ import os
 # suite runs on favour passive; on a dedicated one, set GOMP_SPINCOUNT=10000. Set before
 # numba's threading layer starts; a user's own setting wins.
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+
+try:  # the installed distribution's version; a bare source tree has none
+    __version__ = importlib.metadata.version("mpbed-vv")
+except importlib.metadata.PackageNotFoundError:
+    __version__ = "0+unknown"

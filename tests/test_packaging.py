@@ -16,8 +16,8 @@ import reports.cli
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 PROJECT = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
-# validation/ is left out for now: its __init__ had not been given a __version__ (see CHANGELOG)
-PACKAGES = ("reports",)
+# validation/ is left out: its __init__ was not to be edited while its modules moved (see CHANGELOG)
+PACKAGES = ("sph", "reference", "reports")
 
 
 def _installed_version() -> str:
