@@ -4,9 +4,13 @@ Runs (or reads back from the cache) the campaign of a tier, evaluates the claims
 :mod:`validation.claims`, draws the figures of :mod:`reports.figures`, and writes
 
 * ``DIR/report.html``: self-contained (figures inline as base64 PNG, no external file);
-* ``DIR/report.pdf``: the same content, through matplotlib's PdfPages (text pages for
-  the tables and provenance, then the figures; no LaTeX, no system package);
-* ``DIR/results.csv``: the tidy campaign table.
+* ``DIR/report.pdf``: the same sections typeset with reportlab (:mod:`reports.pdf`): a
+  title page with the verdicts, a table of contents, wrapped tables, each figure with its
+  caption, page numbers (no LaTeX, no system package);
+* ``DIR/results.csv``: the tidy campaign table;
+* ``DIR/claims.json``: one record per claim (:mod:`reports.records`).
+
+Both documents render the one list of sections that :func:`report_sections` builds.
 
 A backend that is missing or failing shows up in the report (backend status, runs
 with their errors, claims "not evaluated"); it does not stop the build.
@@ -24,7 +28,6 @@ import os
 import platform
 import shlex
 import sys
-import textwrap
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -35,10 +38,10 @@ import matplotlib
 matplotlib.use("Agg")
 
 import pandas as pd  # noqa: E402
-from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from reports import figures  # noqa: E402
+from reports import figures, pdf, records  # noqa: E402
+from reports.document import Bullets, FigureBlock, Section, TableBlock, Text, cell_text, table_block  # noqa: E402
 from validation.backends import BACKENDS, supports, unavailable_reason  # noqa: E402
 from validation.cases import CASES  # noqa: E402
 from validation.campaign import (  # noqa: E402
@@ -51,7 +54,7 @@ from validation.campaign import (  # noqa: E402
 )
 from validation.claims import Claim, claims_for_tier, evaluate_claims  # noqa: E402
 
-__all__ = ["Report", "build_report", "collect_report", "main", "provenance"]
+__all__ = ["Report", "build_report", "collect_report", "main", "provenance", "report_sections", "verdict_counts"]
 
 _PACKAGES = ("mpbed-vv", "numpy", "scipy", "numba", "pyamg", "scikit-fem", "gmsh", "meshio", "fluids",
              "pandas", "matplotlib", "dask", "distributed")
@@ -266,12 +269,7 @@ def _caption(title: str) -> str:
     return CAPTIONS.get(title, "")
 
 
-def _number(value: Any) -> str:
-    if value is None or (isinstance(value, float) and value != value):
-        return "-"
-    if isinstance(value, float):
-        return f"{value:.6g}"
-    return str(value)
+_number = cell_text  # one formatting of numbers for the HTML, the PDF and the claim rows
 
 
 def _claim_rows(claims: Sequence[Claim]) -> list[list[str]]:
@@ -324,9 +322,57 @@ td.na { background: #f0f0f0; color: #666; } img { max-width: 100%; }
 """
 
 
+def verdict_counts(claims: Sequence[Claim]) -> dict[str, int]:
+    """Number of claims per verdict, in the order pass, FAIL, not evaluated (zeros kept)."""
+    verdicts = [c.verdict() for c in claims]
+    return {v: verdicts.count(v) for v in ("pass", "FAIL", "not evaluated")}
+
+
+def report_sections(report: Report) -> list[Section]:
+    """The report's content as sections, in reading order: what both the HTML and the PDF show."""
+    sections = [
+        Section("Claims", [table_block(_CLAIM_HEADER, _claim_rows(report.claims))]),
+        Section("Backends", [table_block(["backend", "status"], report.backends.items()),
+                             Text("Cases each backend declares it can run:"),
+                             table_block(["case", *BACKENDS], support_matrix())]),
+    ]
+    if report.gci:
+        gci = [Text(GCI_LEGEND)] + [table_block(frame.columns, frame.itertuples(index=False), title=title)
+                                    for title, frame in report.gci]
+    else:
+        gci = [Text("No grid-convergence study in this campaign (see notes).")]
+    sections.append(Section("Grid convergence (GCI)", gci))
+    if report.tables:
+        sections.append(Section("Tables", [table_block(frame.columns, frame.itertuples(index=False), title=title,
+                                                       caption=_caption(title)) for title, frame in report.tables]))
+    sections.append(Section("Figures", [FigureBlock(title, fig, _caption(title)) for title, fig in report.figures]))
+    runs = _run_summary(report.table)
+    sections.append(Section("Runs", [table_block(runs.columns, runs.itertuples(index=False))]))
+    if report.notes:
+        sections.append(Section("Notes", [Bullets(tuple(report.notes))]))
+    sections.append(Section("Provenance", [table_block(["item", "value"], report.provenance.items())]))
+    return sections
+
+
+def _html_block(block) -> list[str]:
+    if isinstance(block, Text):
+        return [f"<p>{html.escape(block.text)}</p>"]
+    if isinstance(block, Bullets):
+        return ["<ul>" + "".join(f"<li>{html.escape(item)}</li>" for item in block.items) + "</ul>"]
+    if isinstance(block, TableBlock):
+        parts = [f"<h3>{html.escape(block.title)}</h3>"] if block.title else []
+        if block.caption:
+            parts.append(f"<p>{html.escape(block.caption)}</p>")
+        return parts + [_html_table(block.header, block.rows)]
+    if isinstance(block, FigureBlock):
+        return [f"<figure><img alt='{html.escape(block.title)}' src='data:image/png;base64,{_png(block.figure)}'>"
+                f"<figcaption><b>{html.escape(block.title)}</b>. {html.escape(block.caption)}</figcaption></figure>"]
+    raise TypeError(f"not a report block: {block!r}")
+
+
 def render_html(report: Report) -> str:
-    """The report as one self-contained HTML document."""
-    counts = pd.Series([c.verdict() for c in report.claims]).value_counts().to_dict() if report.claims else {}
+    """The report as one self-contained HTML document (the sections of :func:`report_sections`)."""
+    counts = {v: n for v, n in verdict_counts(report.claims).items() if n}
     parts = [
         "<!DOCTYPE html><html><head><meta charset='utf-8'>",
         f"<title>mpbed-vv validation report ({html.escape(report.tier)})</title>",
@@ -334,122 +380,30 @@ def render_html(report: Report) -> str:
         f"<h1>Validation report: {html.escape(report.tier)} tier</h1>",
         f"<p>{len(report.table)} runs; claims: "
         + ", ".join(f"{n} {html.escape(v)}" for v, n in counts.items()) + "</p>",
-        "<h2>Claims</h2>",
-        _html_table(_CLAIM_HEADER, _claim_rows(report.claims)),
-        "<h2>Backends</h2>",
-        _html_table(["backend", "status"], list(report.backends.items())),
-        "<p>Cases each backend declares it can run:</p>",
-        _html_table(["case", *BACKENDS], support_matrix()),
-        "<h2>Grid convergence (GCI)</h2>",
     ]
-    if report.gci:
-        parts.append(f"<p>{html.escape(GCI_LEGEND)}</p>")
-        for title, frame in report.gci:
-            parts.append(f"<h3>{html.escape(title)}</h3>")
-            parts.append(_html_table(list(frame.columns), frame.itertuples(index=False)))
-    else:
-        parts.append("<p>No grid-convergence study in this campaign (see notes).</p>")
-    if report.tables:
-        parts.append("<h2>Tables</h2>")
-        for title, frame in report.tables:
-            parts.append(f"<h3>{html.escape(title)}</h3>")
-            if _caption(title):
-                parts.append(f"<p>{html.escape(_caption(title))}</p>")
-            parts.append(_html_table(list(frame.columns), frame.itertuples(index=False)))
-    parts.append("<h2>Figures</h2>")
-    for title, fig in report.figures:
-        parts.append(f"<figure><img alt='{html.escape(title)}' src='data:image/png;base64,{_png(fig)}'>"
-                     f"<figcaption><b>{html.escape(title)}</b>. {html.escape(_caption(title))}</figcaption></figure>")
-    parts.append("<h2>Runs</h2>")
-    runs = _run_summary(report.table)
-    parts.append(_html_table(list(runs.columns), runs.itertuples(index=False)))
-    if report.notes:
-        parts.append("<h2>Notes</h2><ul>" + "".join(f"<li>{html.escape(n)}</li>" for n in report.notes) + "</ul>")
-    parts.append("<h2>Provenance</h2>")
-    parts.append(_html_table(["item", "value"], list(report.provenance.items())))
+    for section in report_sections(report):
+        parts.append(f"<h2>{html.escape(section.title)}</h2>")
+        for block in section.blocks:
+            parts += _html_block(block)
     parts.append("</body></html>")
     return "\n".join(parts)
 
 
-_PAGE = (8.27, 11.69)  # A4 portrait, inches
-_LINES_PER_PAGE = 95  # 6.5 pt monospace, 1.2 line spacing, 94 % of an A4 page
+def render_pdf(report: Report, path: Path, compress: bool = True) -> None:
+    """The report as a typeset PDF (:func:`reports.pdf.write_pdf`) of the sections of :func:`report_sections`.
 
-
-def _text_pages(lines: list[str]) -> list[Figure]:
-    pages = []
-    for start in range(0, max(len(lines), 1), _LINES_PER_PAGE):
-        fig = Figure(figsize=_PAGE)
-        fig.text(0.05, 0.97, "\n".join(lines[start:start + _LINES_PER_PAGE]), family="monospace",
-                 fontsize=6.5, va="top", ha="left")
-        pages.append(fig)
-    return pages
-
-
-def _text_table(header: Sequence[str], rows: Sequence[Sequence[Any]], width: int = 40) -> list[str]:
-    cells = [[textwrap.shorten(_number(v), width, placeholder="...") for v in row] for row in rows]
-    widths = [max([len(h)] + [len(r[i]) for r in cells]) for i, h in enumerate(header)]
-    line = "  ".join(h.ljust(w) for h, w in zip(header, widths))
-    return [line, "-" * len(line)] + ["  ".join(v.ljust(w) for v, w in zip(r, widths)) for r in cells]
-
-
-def _claim_lines(claims: Sequence[Claim]) -> list[str]:
-    lines = []
-    for row in _claim_rows(claims):
-        verdict, name, statement, measured, reference, tolerance, source, note = row
-        lines.append(f"[{verdict}] {name}")
-        lines += textwrap.wrap(statement, 120, initial_indent="    ", subsequent_indent="    ")
-        lines.append(f"    measured {measured}, reference {reference}, tolerance {tolerance}")
-        lines += textwrap.wrap(f"tolerance source: {source}", 120, initial_indent="    ", subsequent_indent="      ")
-        if note:
-            lines += textwrap.wrap(f"note: {note}", 120, initial_indent="    ", subsequent_indent="      ")
-    return lines
-
-
-def render_pdf(report: Report, path: Path) -> None:
-    """The report as a PDF: text pages (claims, backends, GCI, runs, notes, provenance), figures."""
-    lines = [f"Validation report: {report.tier} tier ({len(report.table)} runs)", "", "CLAIMS", ""]
-    lines += _claim_lines(report.claims)
-    lines += ["", "BACKENDS", ""] + [f"  {k}: {v}" for k, v in report.backends.items()]
-    lines += [""] + _text_table(["case", *BACKENDS], support_matrix())
-    lines += ["", "GRID CONVERGENCE (GCI)", ""] + textwrap.wrap(GCI_LEGEND, 120) + [""]
-    for title, frame in report.gci:
-        lines += [title] + _text_table(list(frame.columns), list(frame.itertuples(index=False)), 14) + [""]
-    if not report.gci:
-        lines.append("  no grid-convergence study in this campaign (see notes)")
-    for title, frame in report.tables:
-        lines += ["", title.upper(), ""] + textwrap.wrap(_caption(title), 120)
-        lines += _text_table(list(frame.columns), list(frame.itertuples(index=False)), 30)
-    runs = _run_summary(report.table)
-    brief = runs.drop(columns=[c for c in ("error", "cached") if c in runs])  # errors listed below, wrapped
-    lines += ["", "RUNS", ""] + _text_table(list(brief.columns), list(brief.itertuples(index=False)), 30)
-    if "error" in runs:
-        failed = runs[runs["error"].notna()]
-        if not failed.empty:
-            lines += ["", "Runs that did not give a result:"]
-            for _, row in failed.iterrows():
-                lines += textwrap.wrap(f"{row['case']} / {row['backend']} / {row['resolution']:g}: {row['status']}: "
-                                       f"{row['error']}", 120, initial_indent="  - ", subsequent_indent="    ")
-    if report.notes:
-        lines += ["", "NOTES", ""]
-        for note in report.notes:
-            lines += textwrap.wrap(note, 120, initial_indent="  - ", subsequent_indent="    ")
-    lines += ["", "FIGURES (the pages that follow)", ""]
-    for number, (title, _) in enumerate(report.figures, start=1):
-        lines += textwrap.wrap(f"{number}. {title}. {_caption(title)}", 120, subsequent_indent="   ")
-    lines += ["", "PROVENANCE", ""] + [f"  {k:<14} {v}" for k, v in report.provenance.items()]
-    with PdfPages(path) as pdf:
-        for page in _text_pages(lines):
-            pdf.savefig(page)
-        for _, fig in report.figures:  # each figure carries its own axes title
-            pdf.savefig(fig)
-        info = pdf.infodict()
-        info["Title"] = f"mpbed-vv validation report ({report.tier})"
+    ``compress=False`` leaves the page streams readable (tests look for text in them).
+    """
+    facts = [("runs", str(len(report.table)))] + [(key, report.provenance[key]) for key in
+                                                   ("date (UTC)", "git commit", "code version") if key in report.provenance]
+    pdf.write_pdf(Path(path), report_sections(report), title="mpbed-vv validation report",
+                  subtitle=f"{report.tier} tier", facts=facts, claims=report.claims, compress=compress)
 
 
 def build_report(tier: str = "quick", out: str | os.PathLike[str] = "out", cache_dir: str | None = None,
                  scheduler: str | None = None, workers: int | None = None, progress: bool = True,
                  table: pd.DataFrame | None = None, command: str | None = None) -> dict[str, Path]:
-    """Run (or reuse) the tier's campaign and write report.html, report.pdf and results.csv.
+    """Run (or reuse) the tier's campaign and write report.html, report.pdf, results.csv and claims.json.
 
     ``table``: use this campaign table instead of running the tier (tests, re-rendering).
     ``command``: the command line to record in the provenance. Returns the paths written.
@@ -463,8 +417,10 @@ def build_report(tier: str = "quick", out: str | os.PathLike[str] = "out", cache
     report = collect_report(table, tier)
     report.provenance["command"] = command or f"python -m reports.build --tier {tier} --out {out}"
     report.provenance["cache directory"] = str(Path(cache_dir) if cache_dir else default_cache_dir())
-    paths = {"csv": out_dir / "results.csv", "html": out_dir / "report.html", "pdf": out_dir / "report.pdf"}
+    paths = {"csv": out_dir / "results.csv", "claims": out_dir / "claims.json", "html": out_dir / "report.html",
+             "pdf": out_dir / "report.pdf"}
     table.to_csv(paths["csv"], index=False)
+    records.write_claims_json(report.claims, paths["claims"])
     paths["html"].write_text(render_html(report), encoding="utf-8")
     render_pdf(report, paths["pdf"])
     return paths

@@ -1,14 +1,16 @@
-"""Report builder: self-contained HTML, PDF with the same content, CSV; robust to missing backends."""
+"""Report builder: self-contained HTML, typeset PDF of the same sections, CSV, claims.json; robust to missing backends."""
 
 from __future__ import annotations
 
+import json
 import re
 
 import numpy as np
 import pandas as pd
 import pytest
 
-from reports import build, figures
+from reports import build, figures, pdf, records
+from reports.document import TableBlock, Text
 from validation import claims as claims_module
 from validation.cases import PlanePoiseuille, SphereArray
 
@@ -53,7 +55,7 @@ def _pdf_pages(path):
 
 def test_report_files_are_written_and_html_is_self_contained(references, tmp_path):
     paths = build.build_report(out=tmp_path, table=_table())
-    assert set(paths) == {"csv", "html", "pdf"} and all(p.exists() for p in paths.values())
+    assert set(paths) == {"csv", "claims", "html", "pdf"} and all(p.exists() for p in paths.values())
     text = paths["html"].read_text()
     # Self-contained: every image inline, nothing fetched from elsewhere.
     sources = re.findall(r"src='([^']*)'", text)
@@ -65,13 +67,112 @@ def test_report_files_are_written_and_html_is_self_contained(references, tmp_pat
     assert pd.read_csv(paths["csv"]).shape[0] == len(_table())
 
 
-def test_pdf_has_the_text_pages_and_one_page_per_figure(references, tmp_path):
-    report = build.collect_report(_table(), "quick")
+def _pdf_string(text):
+    """``text`` as a literal string in a PDF content stream or outline entry."""
+    return b"(" + text.replace("\\", "\\\\").replace("(", "\\(").replace(")", "\\)").encode("cp1252") + b")"
+
+
+def test_pdf_is_a_typeset_document_of_the_report_sections(references, tmp_path):
+    report = build.collect_report(_table(), "paper")
     assert len(report.figures) >= 4  # convergence (fem K, fem flow rate), Fig. 3, profiles, run times
     path = tmp_path / "report.pdf"
-    build.render_pdf(report, path)
-    assert path.read_bytes().startswith(b"%PDF")
-    assert _pdf_pages(path) >= len(report.figures) + 1
+    build.render_pdf(report, path, compress=False)  # readable page streams
+    data = path.read_bytes()
+    assert data.startswith(b"%PDF")
+    assert _pdf_pages(path) > 2  # title page, contents, sections
+    # every claim is listed on the title page and in the claims table, as text
+    for claim in report.claims:
+        assert data.count(_pdf_string(claim.name)) >= 2, claim.name
+    # every section is a heading, a table-of-contents line and a bookmark
+    for section in build.report_sections(report):
+        assert data.count(_pdf_string(section.title)) >= 3, section.title
+    assert data.count(_pdf_string("Contents")) >= 1
+    # each figure is an image (no figure drawn as text pages), with its numbered heading
+    assert len(re.findall(rb"/Subtype\s*/Image", data)) >= len(report.figures)
+    for number, (title, _) in enumerate(report.figures, start=1):
+        assert _pdf_string(f"Figure {number}. {title}") in data
+    assert _pdf_string("Verdicts at a glance") in data
+    assert _pdf_string(f"page {_pdf_pages(path)}") in data  # footer page numbers, to the last page
+
+
+def test_verdict_counts_keep_the_order_and_the_zeros(references):
+    report = build.collect_report(_table(), "paper")
+    counts = build.verdict_counts(report.claims)
+    assert list(counts) == ["pass", "FAIL", "not evaluated"]
+    assert sum(counts.values()) == len(report.claims)
+    assert counts["FAIL"] == 1  # fem-sphere-array-K, 0.2 % off at n = 16
+    assert build.verdict_counts([]) == {"pass": 0, "FAIL": 0, "not evaluated": 0}
+
+
+def test_html_and_pdf_render_the_same_sections(references):
+    report = build.collect_report(_table(), "quick")
+    sections = build.report_sections(report)
+    text = build.render_html(report)
+    assert [s.title for s in sections] == re.findall(r"<h2>(.*?)</h2>", text)
+    assert [s.title for s in sections][:3] == ["Claims", "Backends", "Grid convergence (GCI)"]
+    (claims,) = sections[0].blocks
+    assert [row[1] for row in claims.rows] == [c.name for c in report.claims]
+
+
+def test_pdf_table_wraps_long_cells_into_a_full_width_line_without_cutting_them():
+    note = "measured over the packing; " * 30  # 810 characters: taller than a page in a narrow column
+    block = TableBlock(("verdict", "claim", "measured", "note"),
+                       (("pass", "short-claim", "1.5", note), ("FAIL", "other-claim", "2", "-")))
+    width = 480.0
+    table = pdf._table(block, width, pdf._styles())
+    cells = table._cellvalues
+    # header without the long column, the first row and its note line, the second row (no note)
+    assert [len(r) for r in cells] == [3, 3, 3, 3]
+    assert [p.getPlainText() for p in cells[0]] == ["verdict", "claim", "measured"]
+    detail = " ".join(cells[2][0].getPlainText().split())
+    assert detail == "note: " + " ".join(note.split())  # labelled, and not shortened
+    assert table.repeatRows == 1
+    assert sum(table._colWidths) <= width + 1e-6
+
+
+def test_pdf_column_widths_keep_header_words_whole_and_fit_the_frame():
+    header = ("convergence", "order", "extrapolated", "statement")
+    rows = [("monotonic", "2", "2.84194", "a long statement of what was measured " * 4)]
+    widths = pdf._column_widths(header, rows, 200.0, 7.0)  # too narrow for the natural widths
+    assert sum(widths) == pytest.approx(200.0)
+    for title, w in zip(header, widths):
+        assert w >= pdf.stringWidth(title, pdf._BOLD, 7.0) + 2 * pdf._CELL_PAD
+    assert widths[3] == max(widths)  # the column with the most text gets the most room
+    # a table that fits keeps its natural widths
+    assert sum(pdf._column_widths(("a", "b"), [("1", "2")], 300.0, 7.0)) < 60
+
+
+def test_pdf_text_is_cp1252_for_the_standard_fonts():
+    assert pdf._plain("k \u2248 2.8 \u00b5m, \u03c0/48 <= c") == "k ? 2.8 \u00b5m, ?/48 <= c"
+    assert pdf._markup("a < b & c\nd") == "a &lt; b &amp; c<br/>d"
+
+
+def test_claims_json_has_one_record_per_claim_and_round_trips(references, tmp_path):
+    paths = build.build_report(out=tmp_path, table=_table(), tier="paper")
+    report = build.collect_report(_table(), "paper")
+    data = json.loads(paths["claims"].read_text(encoding="utf-8"))
+    assert paths["claims"].parent == paths["csv"].parent
+    assert [r["name"] for r in data] == [c.name for c in report.claims]
+    assert data == records.claim_records(report.claims)
+    by_name = {r["name"]: r for r in data}
+    for claim in report.claims:
+        record = by_name[claim.name]
+        assert set(record) == set(records.FIELDS)
+        assert record["verdict"] == claim.verdict() and record["statement"] == claim.statement
+        assert record["tolerance_source"] == claim.tolerance_source and record["note"] == claim.note
+        assert record["measured"] == claim.measured and record["reference"] == claim.reference
+    assert by_name["fem-sphere-array-K"]["verdict"] == "FAIL"
+    assert by_name["sph-plane-poiseuille-order"]["measured"] is None  # JSON null, not NaN
+
+
+def test_claims_json_writes_no_nan(tmp_path):
+    from validation.claims import Claim
+
+    broken = Claim("broken", "raises", None, None, float("nan"), "", passed=None, note="evaluation failed")
+    path = tmp_path / "claims.json"
+    records.write_claims_json([broken], path)
+    assert "NaN" not in path.read_text()
+    assert json.loads(path.read_text())[0]["tolerance"] is None
 
 
 def test_claim_verdicts_and_gci_from_the_synthetic_table(references):

@@ -1,0 +1,326 @@
+"""The PDF report, typeset with reportlab from the sections of :func:`reports.build.report_sections`.
+
+Layout (A4 portrait): a title page with the verdicts at a glance (counts and the list of
+claims), a table of contents, then one part per section; tables wrap every cell and
+repeat their header row on each page; each figure is kept on one page with its heading
+and caption; every page carries the report's name and its number in the footer, and the
+sections are PDF bookmarks.
+
+Text is set in the 14 standard PDF fonts (Helvetica), which every viewer has, so no font
+file is embedded and the text stays searchable and readable in uncompressed page
+streams; those fonts cover the cp1252 characters only, so anything else is
+transliterated (:func:`_plain`).
+"""
+
+from __future__ import annotations
+
+import io
+import unicodedata
+from collections.abc import Sequence
+from pathlib import Path
+from xml.sax.saxutils import escape
+
+from reportlab.lib import colors
+from reportlab.lib.pagesizes import A4
+from reportlab.lib.styles import ParagraphStyle
+from reportlab.lib.units import mm
+from reportlab.pdfbase.pdfmetrics import stringWidth
+from reportlab.platypus import (BaseDocTemplate, Flowable, Frame, Image, KeepTogether, PageBreak, PageTemplate,
+                                Paragraph, Spacer, Table, TableStyle)
+from reportlab.platypus.tableofcontents import TableOfContents
+
+from reports.document import VERDICTS, Bullets, FigureBlock, Section, TableBlock, Text
+
+__all__ = ["FIGURE_DPI", "write_pdf"]
+
+FIGURE_DPI = 160  # sharp in print and on screen; a figure page stays well under 1 MB
+_MARGIN = 18 * mm
+_FONT, _BOLD = "Helvetica", "Helvetica-Bold"
+_VERDICT_COLOURS = {"pass": colors.HexColor("#d8f0d8"), "FAIL": colors.HexColor("#f6d0d0"),
+                    "not evaluated": colors.HexColor("#ececec")}
+_HEADER_COLOUR, _STRIPE_COLOUR, _RULE_COLOUR = colors.HexColor("#dde3ea"), colors.HexColor("#f6f7f9"), colors.HexColor("#b8bec6")
+# A column whose longest cell is longer than this is set as a full-width line under its
+# row: in a column of its own it would make rows taller than a page (claim notes, errors).
+_LONG_CELL_CHARS = 240
+_CELL_PAD = 3  # points, each side
+
+
+def _styles() -> dict[str, ParagraphStyle]:
+    body = ParagraphStyle("body", fontName=_FONT, fontSize=9.5, leading=12.5, spaceAfter=5)
+    return {
+        "title": ParagraphStyle("title", parent=body, fontName=_BOLD, fontSize=22, leading=27, spaceAfter=6),
+        "subtitle": ParagraphStyle("subtitle", parent=body, fontSize=13, leading=17, spaceAfter=14,
+                                   textColor=colors.HexColor("#444444")),
+        "h1": ParagraphStyle("h1", parent=body, fontName=_BOLD, fontSize=15, leading=19, spaceBefore=10,
+                             spaceAfter=8, keepWithNext=1),
+        "h2": ParagraphStyle("h2", parent=body, fontName=_BOLD, fontSize=11, leading=14, spaceBefore=9,
+                             spaceAfter=4, keepWithNext=1),
+        "body": body,
+        "caption": ParagraphStyle("caption", parent=body, fontSize=8.5, leading=11, spaceBefore=3, spaceAfter=10,
+                                  textColor=colors.HexColor("#333333")),
+        "lead": ParagraphStyle("lead", parent=body, fontSize=8.5, leading=11, keepWithNext=1),
+        "bullet": ParagraphStyle("bullet", parent=body, fontSize=8.5, leading=11, leftIndent=10, bulletIndent=0),
+        "footer": ParagraphStyle("footer", parent=body, fontSize=7.5, textColor=colors.HexColor("#666666")),
+    }
+
+
+def _plain(text: str) -> str:
+    """``text`` with every character outside cp1252 replaced by its ASCII decomposition, or '?'."""
+    out = []
+    for char in text:
+        try:
+            char.encode("cp1252")
+        except UnicodeEncodeError:
+            char = unicodedata.normalize("NFKD", char).encode("ascii", "ignore").decode("ascii") or "?"
+        out.append(char)
+    return "".join(out)
+
+
+def _markup(text: str) -> str:
+    """Plain text as Paragraph markup: transliterated, XML-escaped, line breaks kept."""
+    return escape(_plain(text)).replace("\n", "<br/>")
+
+
+class _Heading(Paragraph):
+    """A heading that becomes a table-of-contents entry and a bookmark at ``level`` (0 or 1)."""
+
+    def __init__(self, text: str, style: ParagraphStyle, level: int, key: str) -> None:
+        super().__init__(_markup(text), style)
+        self.toc_text, self.toc_level, self.toc_key = _plain(text), level, key
+
+
+class _ReportDoc(BaseDocTemplate):
+    """A4 portrait, one frame; headings report themselves to the TOC and the outline."""
+
+    def __init__(self, path: Path, footer: str, **kwargs) -> None:
+        super().__init__(str(path), pagesize=A4, leftMargin=_MARGIN, rightMargin=_MARGIN, topMargin=_MARGIN,
+                         bottomMargin=_MARGIN + 4 * mm, **kwargs)
+        self._footer = _plain(footer)
+        frame = Frame(self.leftMargin, self.bottomMargin, self.width, self.height, id="body",
+                      leftPadding=0, rightPadding=0, topPadding=0, bottomPadding=0)
+        self.addPageTemplates([PageTemplate("page", [frame], onPage=self._draw_footer)])
+
+    def _draw_footer(self, canvas, doc) -> None:
+        canvas.saveState()
+        canvas.setFont(_FONT, 7.5)
+        canvas.setFillColor(colors.HexColor("#666666"))
+        y = _MARGIN - 2 * mm
+        canvas.drawString(self.leftMargin, y, self._footer)
+        canvas.drawRightString(self.leftMargin + self.width, y, f"page {doc.page}")
+        canvas.setStrokeColor(_RULE_COLOUR)
+        canvas.setLineWidth(0.4)
+        canvas.line(self.leftMargin, y + 3.5 * mm, self.leftMargin + self.width, y + 3.5 * mm)
+        canvas.restoreState()
+
+    def afterFlowable(self, flowable: Flowable) -> None:
+        if isinstance(flowable, _Heading):
+            self.canv.bookmarkPage(flowable.toc_key)
+            self.canv.addOutlineEntry(flowable.toc_text, flowable.toc_key, level=flowable.toc_level,
+                                      closed=flowable.toc_level > 0)
+            self.notify("TOCEntry", (flowable.toc_level, flowable.toc_text, self.page, flowable.toc_key))
+
+
+# --- tables ---------------------------------------------------------------------------
+
+
+def _column_widths(header: Sequence[str], rows: Sequence[Sequence[str]], width: float, size: float) -> list[float]:
+    """Widths (points) summing to at most ``width``: each column's natural width when all fit,
+    else its longest word plus a share of the rest in proportion to how much more it wants."""
+    def measure(text: str, font: str) -> float:
+        return stringWidth(_plain(text), font, size) + 1.0  # 1 pt slack: Paragraph wraps at the exact width
+
+    natural, least, mean = [], [], []
+    for column, title in enumerate(header):
+        cells = [row[column] for row in rows]
+        longest_line = max([measure(title, _BOLD)] + [measure(c, _FONT) for c in cells])
+        longest_word = max([measure(w, _BOLD) for w in title.split() or [""]]
+                           + [measure(w, _FONT) for c in cells for w in c.split() or [""]])
+        natural.append(min(longest_line, 0.5 * width) + 2 * _CELL_PAD)
+        least.append(min(longest_word, 0.22 * width) + 2 * _CELL_PAD)  # longer words are split
+        mean.append(sum(measure(c, _FONT) for c in cells) / max(len(cells), 1) + 1.0)
+    if sum(natural) <= width:
+        return natural
+    if sum(least) >= width:
+        return [width * w / sum(least) for w in least]
+    # Share the room left above the longest words in proportion to each column's mean text
+    # width (the columns with the most text get the most room), none beyond its natural width.
+    widths, spare = list(least), width - sum(least)
+    open_ = [c for c in range(len(header)) if natural[c] - widths[c] > 0.5]
+    while spare > 0.5 and open_:
+        total = sum(mean[c] for c in open_)
+        for c in open_:
+            extra = min(spare * mean[c] / total, natural[c] - widths[c])
+            widths[c] += extra
+        spare = width - sum(widths)
+        open_ = [c for c in open_ if natural[c] - widths[c] > 0.5]
+    return widths
+
+
+def _table(block: TableBlock, width: float, styles: dict[str, ParagraphStyle]) -> Table:
+    """A wrapped table: Paragraph cells, header repeated on every page, verdict cells coloured.
+
+    Columns with cells over :data:`_LONG_CELL_CHARS` characters (when at least two other
+    columns remain) become one full-width line under each row, labelled with the column name.
+    """
+    columns = len(block.header)
+    size = 8.0 if columns <= 4 else 7.0
+    cell = ParagraphStyle("cell", fontName=_FONT, fontSize=size, leading=size * 1.22)
+    head = ParagraphStyle("head", parent=cell, fontName=_BOLD)
+    long_columns = [c for c in range(columns) if max((len(r[c]) for r in block.rows), default=0) > _LONG_CELL_CHARS]
+    if columns - len(long_columns) < 2:
+        long_columns = []
+    keep = [c for c in range(columns) if c not in long_columns]
+    header = [block.header[c] for c in keep]
+    rows = [[row[c] for c in keep] for row in block.rows]
+    widths = _column_widths(header, rows, width, size)
+
+    data = [[Paragraph(_markup(h), head) for h in header]]
+    style = [("GRID", (0, 0), (-1, -1), 0.35, _RULE_COLOUR), ("BACKGROUND", (0, 0), (-1, 0), _HEADER_COLOUR),
+             ("VALIGN", (0, 0), (-1, -1), "TOP"),
+             ("LEFTPADDING", (0, 0), (-1, -1), _CELL_PAD), ("RIGHTPADDING", (0, 0), (-1, -1), _CELL_PAD),
+             ("TOPPADDING", (0, 0), (-1, -1), 1.5), ("BOTTOMPADDING", (0, 0), (-1, -1), 2)]
+    for number, (full, row) in enumerate(zip(block.rows, rows)):
+        first = len(data)
+        data.append([Paragraph(_markup(text), cell) for text in row])
+        for column, text in enumerate(row):
+            if text in VERDICTS:
+                style.append(("BACKGROUND", (column, first), (column, first), _VERDICT_COLOURS[text]))
+        details = [f"<b>{_markup(block.header[c])}:</b> {_markup(full[c])}" for c in long_columns
+                   if full[c] not in ("", "-")]
+        if details:
+            data.append([Paragraph("<br/>".join(details), cell)] + [""] * (len(keep) - 1))
+            style += [("SPAN", (0, first + 1), (-1, first + 1)), ("LINEABOVE", (0, first + 1), (-1, first + 1), 0.2,
+                                                                   _STRIPE_COLOUR)]
+        if number % 2:  # stripes mark which detail line belongs to which row
+            style.append(("BACKGROUND", (0, first), (-1, len(data) - 1), _STRIPE_COLOUR))
+            for column, text in enumerate(row):  # the verdict colour wins over the stripe
+                if text in VERDICTS:
+                    style.append(("BACKGROUND", (column, first), (column, first), _VERDICT_COLOURS[text]))
+    table = Table(data, colWidths=widths, repeatRows=1, hAlign="LEFT")
+    table.setStyle(TableStyle(style))
+    return table
+
+
+# --- figures --------------------------------------------------------------------------
+
+
+def _figure(block: FigureBlock, number: int, key: str, width: float, height: float,
+            styles: dict[str, ParagraphStyle]) -> KeepTogether:
+    """Heading, image and caption of one figure, kept on one page; the image fits ``width``
+    and leaves a third of the page height for the heading and the caption."""
+    buffer = io.BytesIO()
+    block.figure.savefig(buffer, format="png", dpi=FIGURE_DPI)
+    buffer.seek(0)
+    fig_w, fig_h = block.figure.get_size_inches()
+    scale = min(width / (fig_w * 72), (0.66 * height) / (fig_h * 72), 1.0)
+    image = Image(buffer, width=fig_w * 72 * scale, height=fig_h * 72 * scale)
+    image.hAlign = "CENTER"
+    parts: list[Flowable] = [_Heading(f"Figure {number}. {block.title}", styles["h2"], 1, key), image]
+    if block.caption:
+        parts.append(Paragraph(f"<b>Figure {number}.</b> {_markup(block.caption)}", styles["caption"]))
+    return KeepTogether(parts)
+
+
+# --- document -------------------------------------------------------------------------
+
+
+def _title_page(title: str, subtitle: str, facts: Sequence[tuple[str, str]], claims: Sequence, width: float,
+                styles: dict[str, ParagraphStyle]) -> list[Flowable]:
+    story: list[Flowable] = [Spacer(1, 10 * mm), Paragraph(_markup(title), styles["title"]),
+                             Paragraph(_markup(subtitle), styles["subtitle"])]
+    if facts:
+        story.append(_facts_table(facts))
+    verdicts = [c.verdict() for c in claims]
+    counts = TableBlock(tuple(VERDICTS) + ("claims",), ((*(str(verdicts.count(v)) for v in VERDICTS),
+                                                         str(len(verdicts))),))
+    story += [Spacer(1, 6 * mm), Paragraph("Verdicts at a glance", styles["h2"])]
+    story.append(_counts_table(counts, styles))
+    story += [Spacer(1, 4 * mm), Paragraph("Claims", styles["h2"])]
+    if claims:
+        listing = TableBlock(("#", "verdict", "claim"),
+                             tuple((str(i), c.verdict(), c.name) for i, c in enumerate(claims, start=1)))
+        story.append(_table(listing, width, styles))
+        story.append(Paragraph("Statements, measured values, references, tolerances and notes: section "
+                               "Claims.", styles["caption"]))
+    else:
+        story.append(Paragraph("No claim was evaluated.", styles["body"]))
+    return story
+
+
+def _facts_table(facts: Sequence[tuple[str, str]]) -> Table:
+    """(item, value) lines as a borderless two-column table, items in bold."""
+    item = ParagraphStyle("item", fontName=_BOLD, fontSize=9, leading=11.5)
+    value = ParagraphStyle("value", fontName=_FONT, fontSize=9, leading=11.5)
+    table = Table([[Paragraph(_markup(k), item), Paragraph(_markup(v), value)] for k, v in facts],
+                  colWidths=[32 * mm, 120 * mm], hAlign="LEFT")
+    table.setStyle(TableStyle([("VALIGN", (0, 0), (-1, -1), "TOP"), ("LEFTPADDING", (0, 0), (-1, -1), 0),
+                               ("TOPPADDING", (0, 0), (-1, -1), 1), ("BOTTOMPADDING", (0, 0), (-1, -1), 1)]))
+    return table
+
+
+def _counts_table(block: TableBlock, styles: dict[str, ParagraphStyle]) -> Table:
+    """The verdict counts as large coloured cells under their verdicts."""
+    number = ParagraphStyle("count", fontName=_BOLD, fontSize=16, leading=19, alignment=1)
+    label = ParagraphStyle("label", fontName=_FONT, fontSize=8.5, leading=10, alignment=1)
+    data = [[Paragraph(_markup(h), label) for h in block.header], [Paragraph(v, number) for v in block.rows[0]]]
+    style = [("GRID", (0, 0), (-1, -1), 0.35, _RULE_COLOUR), ("VALIGN", (0, 0), (-1, -1), "MIDDLE"),
+             ("TOPPADDING", (0, 1), (-1, 1), 5), ("BOTTOMPADDING", (0, 1), (-1, 1), 6)]
+    for column, verdict in enumerate(block.header):
+        if verdict in _VERDICT_COLOURS:
+            style.append(("BACKGROUND", (column, 0), (column, -1), _VERDICT_COLOURS[verdict]))
+    table = Table(data, colWidths=[32 * mm] * len(block.header), hAlign="LEFT")
+    table.setStyle(TableStyle(style))
+    return table
+
+
+def _section_story(sections: Sequence[Section], width: float, height: float,
+                   styles: dict[str, ParagraphStyle]) -> list[Flowable]:
+    story: list[Flowable] = []
+    figure_number = 0
+    for s_index, section in enumerate(sections):
+        if s_index and section.title in ("Figures", "Runs", "Provenance"):
+            story.append(PageBreak())  # long parts start on a page of their own
+        story.append(_Heading(section.title, styles["h1"], 0, f"s{s_index}"))
+        for b_index, block in enumerate(section.blocks):
+            key = f"s{s_index}b{b_index}"
+            if isinstance(block, Text):
+                story.append(Paragraph(_markup(block.text), styles["lead"]))
+            elif isinstance(block, Bullets):
+                story += [Paragraph(_markup(item), styles["bullet"], bulletText="\u2022") for item in block.items]
+            elif isinstance(block, TableBlock):
+                if block.title:
+                    story.append(_Heading(block.title, styles["h2"], 1, key))
+                if block.caption:
+                    story.append(Paragraph(_markup(block.caption), styles["lead"]))
+                story += [_table(block, width, styles), Spacer(1, 4 * mm)]
+            elif isinstance(block, FigureBlock):
+                figure_number += 1
+                story.append(_figure(block, figure_number, key, width, height, styles))
+            else:
+                raise TypeError(f"not a report block: {block!r}")
+    return story
+
+
+def write_pdf(path: Path, sections: Sequence[Section], *, title: str, subtitle: str,
+              facts: Sequence[tuple[str, str]] = (), claims: Sequence = (), compress: bool = True) -> None:
+    """Typeset ``sections`` into the PDF at ``path``.
+
+    ``title`` and ``subtitle`` head the title page, ``facts`` are (item, value) lines under
+    them, ``claims`` are objects with ``name`` and ``verdict()`` (:class:`validation.claims.Claim`)
+    counted and listed there. ``compress=False`` writes uncompressed page streams.
+    Two passes (reportlab's ``multiBuild``) put the page numbers into the table of contents.
+    """
+    doc = _ReportDoc(path, footer=f"{title}, {subtitle}", title=_plain(f"{title} ({subtitle})"),
+                     author="mpbed-vv", creator="mpbed-vv reports.pdf (reportlab)", subject="verification and validation of creeping flow in micro-packed beds",
+                     pageCompression=1 if compress else 0)
+    styles = _styles()
+    contents = TableOfContents()
+    contents.levelStyles = [
+        ParagraphStyle("toc0", fontName=_BOLD, fontSize=10, leading=14, leftIndent=0, firstLineIndent=0,
+                       spaceBefore=4),
+        ParagraphStyle("toc1", fontName=_FONT, fontSize=8.5, leading=11, leftIndent=14, firstLineIndent=0),
+    ]
+    story = _title_page(title, subtitle, facts, claims, doc.width, styles)
+    story += [PageBreak(), Paragraph("Contents", styles["h1"]), contents, PageBreak()]
+    story += _section_story(sections, doc.width, doc.height, styles)
+    doc.multiBuild(story)
