@@ -43,6 +43,9 @@ _HEADER_COLOUR, _STRIPE_COLOUR, _RULE_COLOUR = colors.HexColor("#dde3ea"), color
 # row: in a column of its own it would make rows taller than a page (claim notes, errors).
 _LONG_CELL_CHARS = 240
 _CELL_PAD = 3  # points, each side
+# A full-width line holds ~11 000 characters per page at 7 pt; longer texts (a traceback in
+# a note) are set as several lines of at most this many, which a table may split between.
+_DETAIL_CHUNK_CHARS = 3000
 
 
 def _styles() -> dict[str, ParagraphStyle]:
@@ -156,6 +159,36 @@ def _column_widths(header: Sequence[str], rows: Sequence[Sequence[str]], width: 
     return widths
 
 
+class _SpannedText(Flowable):
+    """A paragraph wrapped at a fixed width, for a cell spanning the whole table row.
+
+    reportlab sizes a spanned cell by the width of its first column, which would make a
+    full-width line as tall as if it were set in that one column.
+    """
+
+    def __init__(self, paragraph: Paragraph, width: float) -> None:
+        super().__init__()
+        self.paragraph, self.span_width = paragraph, width
+
+    def wrap(self, available_width: float, available_height: float) -> tuple[float, float]:
+        _, height = self.paragraph.wrap(self.span_width, available_height)
+        return available_width, height
+
+    def draw(self) -> None:
+        self.paragraph.drawOn(self.canv, 0, 0)
+
+
+def _chunks(text: str, size: int) -> list[str]:
+    """``text`` cut at spaces into pieces of at most ``size`` characters (a longer word is cut), nothing dropped."""
+    pieces = []
+    while len(text) > size:
+        cut = text.rfind(" ", 0, size + 1)
+        cut = size if cut <= 0 else cut
+        pieces.append(text[:cut])
+        text = text[cut:].lstrip(" ")
+    return pieces + [text]
+
+
 def _table(block: TableBlock, width: float, styles: dict[str, ParagraphStyle]) -> Table:
     """A wrapped table: Paragraph cells, header repeated on every page, verdict cells coloured.
 
@@ -173,6 +206,8 @@ def _table(block: TableBlock, width: float, styles: dict[str, ParagraphStyle]) -
     header = [block.header[c] for c in keep]
     rows = [[row[c] for c in keep] for row in block.rows]
     widths = _column_widths(header, rows, width, size)
+    if long_columns:  # the full-width lines take the frame's width: stretch the columns to it
+        widths = [w * width / sum(widths) for w in widths]
 
     data = [[Paragraph(_markup(h), head) for h in header]]
     style = [("GRID", (0, 0), (-1, -1), 0.35, _RULE_COLOUR), ("BACKGROUND", (0, 0), (-1, 0), _HEADER_COLOUR),
@@ -185,12 +220,14 @@ def _table(block: TableBlock, width: float, styles: dict[str, ParagraphStyle]) -
         for column, text in enumerate(row):
             if text in VERDICTS:
                 style.append(("BACKGROUND", (column, first), (column, first), _VERDICT_COLOURS[text]))
-        details = [f"<b>{_markup(block.header[c])}:</b> {_markup(full[c])}" for c in long_columns
-                   if full[c] not in ("", "-")]
-        if details:
-            data.append([Paragraph("<br/>".join(details), cell)] + [""] * (len(keep) - 1))
-            style += [("SPAN", (0, first + 1), (-1, first + 1)), ("LINEABOVE", (0, first + 1), (-1, first + 1), 0.2,
-                                                                   _STRIPE_COLOUR)]
+        for c in long_columns:
+            if full[c] in ("", "-"):
+                continue
+            for part, text in enumerate(_chunks(full[c], _DETAIL_CHUNK_CHARS)):
+                label = f"<b>{_markup(block.header[c])}:</b> " if part == 0 else ""
+                line = _SpannedText(Paragraph(label + _markup(text), cell), sum(widths) - 2 * _CELL_PAD)
+                data.append([line] + [""] * (len(keep) - 1))
+                style.append(("SPAN", (0, len(data) - 1), (-1, len(data) - 1)))
         if number % 2:  # stripes mark which detail line belongs to which row
             style.append(("BACKGROUND", (0, first), (-1, len(data) - 1), _STRIPE_COLOUR))
             for column, text in enumerate(row):  # the verdict colour wins over the stripe

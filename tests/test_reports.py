@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 
 from reports import build, figures, pdf, records
-from reports.document import TableBlock, Text
+from reports.document import Section, TableBlock
 from validation import claims as claims_module
 from validation.cases import PlanePoiseuille, SphereArray
 
@@ -124,10 +124,22 @@ def test_pdf_table_wraps_long_cells_into_a_full_width_line_without_cutting_them(
     # header without the long column, the first row and its note line, the second row (no note)
     assert [len(r) for r in cells] == [3, 3, 3, 3]
     assert [p.getPlainText() for p in cells[0]] == ["verdict", "claim", "measured"]
-    detail = " ".join(cells[2][0].getPlainText().split())
+    detail = " ".join(cells[2][0].paragraph.getPlainText().split())
     assert detail == "note: " + " ".join(note.split())  # labelled, and not shortened
     assert table.repeatRows == 1
     assert sum(table._colWidths) <= width + 1e-6
+
+
+def test_pdf_sets_a_note_longer_than_a_page_in_full(tmp_path):
+    # a traceback-sized note: one table cell would not fit a page; it must be split, not cut
+    words = [f"w{i:05d}" for i in range(6000)]  # 42 000 characters, each word once
+    block = TableBlock(("verdict", "claim", "measured", "note"), (("FAIL", "long-note", "1", " ".join(words)),))
+    path = tmp_path / "long.pdf"
+    pdf.write_pdf(path, [Section("Claims", [block])], title="t", subtitle="s", compress=False)
+    data = path.read_bytes()
+    assert _pdf_pages(path) >= 6  # title, contents, at least 4 pages of note
+    assert all(word.encode() in data for word in words[::97] + words[-3:])
+    assert pdf._chunks("ab cd ef", 5) == ["ab cd", "ef"] and pdf._chunks("abcdefg", 3) == ["abc", "def", "g"]
 
 
 def test_pdf_column_widths_keep_header_words_whole_and_fit_the_frame():
