@@ -1,1 +1,8 @@
-"""The validation harness: cases, backends, references, studies, campaign and CLI."""
+"""The validation harness: cases, backends, cache, campaign, claims and CLI; the bed domain; the study."""
+
+import importlib.metadata
+
+try:  # the installed distribution's version; a bare source tree has none
+    __version__ = importlib.metadata.version("mpbed-vv")
+except importlib.metadata.PackageNotFoundError:
+    __version__ = "0+unknown"
