@@ -18,10 +18,16 @@ m/s^2) as in Morris et al.; ``pressure_gradient`` is G = -dp/dx, Pa/m, so that a
 positive value drives flow along +x.
 """
 
+from __future__ import annotations
+
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.interpolate import PchipInterpolator
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = [
     "poiseuille_plane_steady", "poiseuille_plane_startup", "duct_flow_rate",
@@ -48,7 +54,8 @@ def _positive_int(name, value):
         raise ValueError(f"{name} must be an integer >= 1, got {value}")
 
 
-def poiseuille_plane_steady(y, height, body_force, kinematic_viscosity):
+def poiseuille_plane_steady(y: ArrayLike, height: float, body_force: float,
+                            kinematic_viscosity: float) -> np.ndarray:
     """Steady plane Poiseuille flow between walls at y = 0 and y = H.
 
     u(y) = F y (H - y) / (2 nu)
@@ -87,8 +94,8 @@ def poiseuille_plane_steady(y, height, body_force, kinematic_viscosity):
     return body_force * y * (height - y) / (2.0 * kinematic_viscosity)
 
 
-def poiseuille_plane_startup(y, t, height, body_force, kinematic_viscosity,
-                             n_terms=200):
+def poiseuille_plane_startup(y: ArrayLike, t: ArrayLike, height: float, body_force: float,
+                             kinematic_viscosity: float, n_terms: int = 200) -> np.ndarray:
     """Plane Poiseuille flow started from rest by a body force at t = 0.
 
     u(y, t) = F y (H - y) / (2 nu)
@@ -144,8 +151,8 @@ def _odd_integers(n_terms):
     return 2.0 * np.arange(n_terms) + 1.0
 
 
-def duct_flow_rate(half_width_y, half_width_z, pressure_gradient, viscosity,
-                   n_terms=50):
+def duct_flow_rate(half_width_y: float, half_width_z: float, pressure_gradient: float,
+                   viscosity: float, n_terms: int = 50) -> float:
     """Flow rate of steady laminar flow through a rectangular duct.
 
     For the duct -a <= y <= a, -b <= z <= b (White 2006, *Viscous Fluid Flow*, 3rd
@@ -195,8 +202,8 @@ def duct_flow_rate(half_width_y, half_width_z, pressure_gradient, viscosity,
                  * (1.0 - 192.0 * a / (math.pi**5 * b) * series))
 
 
-def duct_velocity(y, z, half_width_y, half_width_z, pressure_gradient, viscosity,
-                  n_terms=50):
+def duct_velocity(y: ArrayLike, z: ArrayLike, half_width_y: float, half_width_z: float,
+                  pressure_gradient: float, viscosity: float, n_terms: int = 50) -> np.ndarray:
     """Velocity of steady laminar flow in a rectangular duct.
 
     White (2006), *Viscous Fluid Flow*, 3rd ed., eq. 3-47, sum over odd i:
@@ -207,6 +214,13 @@ def duct_velocity(y, z, half_width_y, half_width_z, pressure_gradient, viscosity
     for -a <= y <= a, -b <= z <= b.  The cosh ratio is evaluated as a ratio of
     exponentials so that it does not overflow for long ducts.  Truncation error
     below 16 a^2 G / (mu pi^3) / (2N)^3 (alternating tail).
+
+    Parameters
+    ----------
+    y, z : array_like
+        Position across the duct, m, in [-a, a] and [-b, b]; broadcast together.
+    half_width_y, half_width_z, pressure_gradient, viscosity, n_terms
+        As in :func:`duct_flow_rate` (a, b in m, G in Pa/m, mu in Pa s).
 
     Returns
     -------
@@ -239,10 +253,11 @@ def duct_velocity(y, z, half_width_y, half_width_z, pressure_gradient, viscosity
     return 16.0 * a**2 * pressure_gradient / (viscosity * math.pi**3) * terms.sum(axis=0)
 
 
-def pipe_flow_rate(radius, pressure_gradient, viscosity):
+def pipe_flow_rate(radius: float, pressure_gradient: float, viscosity: float) -> float:
     """Hagen-Poiseuille flow rate Q = pi G R^4 / (8 mu), m^3/s.
 
-    (e.g. White 2006, *Viscous Fluid Flow*, 3rd ed., eq. 3-52.)
+    (e.g. White 2006, *Viscous Fluid Flow*, 3rd ed., eq. 3-52.)  R in m (> 0),
+    G = -dp/dx in Pa/m, mu in Pa s (> 0).
 
     Examples
     --------
@@ -257,8 +272,12 @@ def pipe_flow_rate(radius, pressure_gradient, viscosity):
     return math.pi * pressure_gradient * radius**4 / (8.0 * viscosity)
 
 
-def pipe_velocity(r, radius, pressure_gradient, viscosity):
-    """Hagen-Poiseuille profile u(r) = G (R^2 - r^2) / (4 mu), m/s, for 0 <= r <= R."""
+def pipe_velocity(r: ArrayLike, radius: float, pressure_gradient: float,
+                  viscosity: float) -> np.ndarray:
+    """Hagen-Poiseuille profile u(r) = G (R^2 - r^2) / (4 mu), m/s, for 0 <= r <= R.
+
+    r and R in m (R > 0), G = -dp/dx in Pa/m, mu in Pa s (> 0).
+    """
     _positive("radius", radius)
     _positive("viscosity", viscosity)
     r = np.asarray(r, dtype=float)
@@ -274,7 +293,7 @@ def _check_sphere_fraction(solid_fraction):
                          f"spheres, got {solid_fraction}")
 
 
-def sphere_array_drag_series(solid_fraction):
+def sphere_array_drag_series(solid_fraction: float) -> float:
     """Dimensionless drag K of a simple cubic array of spheres, dilute series.
 
     K = F / (6 pi mu a U), with F the force per sphere and U the superficial
@@ -368,7 +387,7 @@ def _interpolate_table(table, series, solid_fraction, name):
     return float(series(c_series) * np.exp(interpolant(solid_fraction)))
 
 
-def sphere_array_drag_zick_homsy(solid_fraction):
+def sphere_array_drag_zick_homsy(solid_fraction: float) -> float:
     """K of the simple cubic array from Zick & Homsy's (1982) table, interpolated.
 
     The tabulated values at the tabulated c (:data:`ZICK_HOMSY_SIMPLE_CUBIC`).
@@ -396,7 +415,7 @@ def _check_cylinder_fraction(solid_fraction):
                          f"cylinders, got {solid_fraction}")
 
 
-def cylinder_array_drag_series(solid_fraction):
+def cylinder_array_drag_series(solid_fraction: float) -> float:
     """Drag per unit length F / (mu U) of a square array of cylinders, dilute series.
 
     F / (mu U) = 4 pi / (-0.5 ln c - 0.738 + c - 0.887 c^2 + 2.039 c^3)
@@ -418,7 +437,7 @@ def cylinder_array_drag_series(solid_fraction):
                             + 2.039 * c**3)
 
 
-def cylinder_array_drag_sangani_acrivos(solid_fraction):
+def cylinder_array_drag_sangani_acrivos(solid_fraction: float) -> float:
     """F / (mu U) of the square array from Sangani & Acrivos' (1982b) table.
 
     The tabulated values at the tabulated c (:data:`SANGANI_ACRIVOS_SQUARE_CYLINDERS`),
@@ -436,7 +455,7 @@ def cylinder_array_drag_sangani_acrivos(solid_fraction):
                               "Sangani & Acrivos' table")
 
 
-def cylinder_array_drag_lubrication(solid_fraction):
+def cylinder_array_drag_lubrication(solid_fraction: float) -> float:
     """F / (mu U) of the square array of cylinders near touching: lubrication theory.
 
     With a the radius, L the period and g = L - 2a the gap between the cylinders
@@ -489,11 +508,13 @@ _INTERPOLANTS = {
 }
 
 
-def permeability_from_sphere_drag(drag_coefficient, radius, solid_fraction):
+def permeability_from_sphere_drag(drag_coefficient: float, radius: float,
+                                  solid_fraction: float) -> float:
     """Permeability of a simple cubic array from its K: k = 2 a^2 / (9 c K), m^2.
 
     From Darcy's law U = k G / mu and K = G L^3 / (6 pi mu a U) with
-    L^3 = 4 pi a^3 / (3 c).
+    L^3 = 4 pi a^3 / (3 c).  K dimensionless (> 0), sphere radius a in m (> 0),
+    c in (0, pi/6).
 
     Examples
     --------

@@ -33,15 +33,23 @@ and the shrink; no asymptotic range in the mesh, about +11 % from the default 1 
 in ``docs/2026-12-13-fem-bed.md``.
 """
 
+from __future__ import annotations
+
 import math
 import time
 from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .cases import write_vtk
 from .meshes import DEFAULT_SHRINK, packed_tube
 from .stokes import solve_stokes
+
+if TYPE_CHECKING:
+    import os
+
+    from numpy.typing import ArrayLike
 
 
 @dataclass(kw_only=True)
@@ -87,7 +95,7 @@ class PackedTubeResult:
     z_shift: float = 0.0
     solution: object = field(repr=False, compare=False)
 
-    def write_vtk(self, path):
+    def write_vtk(self, path: str | os.PathLike[str]) -> None:
         """Velocity and pressure to VTK (see :func:`reference.cases.write_vtk`)."""
         write_vtk(self.solution, path)
 
@@ -112,9 +120,10 @@ def _axial_traction(solution, facets):
     return float(pressure_force[2] + viscous_force[2])
 
 
-def solve_packed_tube(tube_radius, length, centres, radii, mesh_size,
-                      shrink=DEFAULT_SHRINK, viscosity=1e-3, body_force_density=1.0,
-                      rtol=1e-8, maxiter=2000, contact_size=None):
+def solve_packed_tube(tube_radius: float, length: float, centres: ArrayLike, radii: ArrayLike,
+                      mesh_size: float, shrink: float = DEFAULT_SHRINK, viscosity: float = 1e-3,
+                      body_force_density: float = 1.0, rtol: float = 1e-8, maxiter: int = 2000,
+                      contact_size: float | None = None) -> PackedTubeResult:
     """Permeability of a periodic slice of a tube packed with spheres (Stokes flow).
 
     Parameters

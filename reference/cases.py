@@ -16,18 +16,33 @@ Acrivos 1982), with U the superficial velocity (flow rate over the whole cell
 face, equal to the velocity integral over the cell divided by its volume).
 """
 
+from __future__ import annotations
+
 import math
 import time
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import meshio
 import numpy as np
 
 from . import analytic
-from .meshes import (circular_pipe, cylinder_in_periodic_square,
-                     cylinder_radius_from_fraction, plane_channel, rectangular_duct,
-                     sphere_in_periodic_cube, sphere_radius_from_fraction)
+from .meshes import (
+    circular_pipe,
+    cylinder_in_periodic_square,
+    cylinder_radius_from_fraction,
+    plane_channel,
+    rectangular_duct,
+    sphere_in_periodic_cube,
+    sphere_radius_from_fraction,
+)
 from .stokes import solve_stokes
+
+if TYPE_CHECKING:
+    import os
+    from collections.abc import Sequence
+
+    from .stokes import StokesSolution
 
 
 def _check_common(viscosity, body_force_density):
@@ -38,11 +53,12 @@ def _check_common(viscosity, body_force_density):
                          f"{body_force_density}")
 
 
-def write_vtk(solution, path):
+def write_vtk(solution: StokesSolution, path: str | os.PathLike[str]) -> None:
     """Write velocity and pressure at the mesh vertices to a VTK file via meshio.
 
     The cells are written as straight (first-order) simplices with the P2 velocity
     and P1 pressure at the vertices; the mid-edge values are not written.
+    ``path``: the file to write (meshio picks the format from its suffix, e.g. ``.vtu``).
     """
     mesh = solution.velocity_basis.mesh
     dim = mesh.dim()
@@ -87,7 +103,7 @@ class _PeriodicArrayResult:
     wall_time_s: float
     solution: object = field(repr=False, compare=False)
 
-    def write_vtk(self, path):
+    def write_vtk(self, path: str | os.PathLike[str]) -> None:
         """Velocity and pressure to VTK (see :func:`write_vtk`)."""
         write_vtk(self.solution, path)
 
@@ -123,8 +139,9 @@ def _array_fields(solid_fraction, mesh_size, cell_length, radius, viscosity,
         wall_time_s=time.perf_counter() - start, solution=solution)
 
 
-def solve_sphere_array(solid_fraction, mesh_size, viscosity=1e-3,
-                       body_force_density=1.0, cell_length=200e-6, rtol=1e-8):
+def solve_sphere_array(solid_fraction: float, mesh_size: float, viscosity: float = 1e-3,
+                       body_force_density: float = 1.0, cell_length: float = 200e-6,
+                       rtol: float = 1e-8) -> SphereArrayResult:
     """Stokes flow through a simple cubic array of spheres, and its drag K.
 
     Parameters
@@ -162,12 +179,16 @@ def solve_sphere_array(solid_fraction, mesh_size, viscosity=1e-3,
                         body_force_density, superficial_velocity, geometry, solution, start))
 
 
-def sphere_gap(solid_fraction):
-    """Gap between neighbouring spheres of a simple cubic array over L, 1 - 2 a / L."""
+def sphere_gap(solid_fraction: float) -> float:
+    """Gap between neighbouring spheres of a simple cubic array over L, 1 - 2 a / L.
+
+    Dimensionless; ``solid_fraction`` c = 4 pi a^3 / (3 L^3) in (0, pi/6] (0 at touching).
+    """
     return 1.0 - 2.0 * (3.0 * solid_fraction / (4.0 * math.pi)) ** (1.0 / 3.0)
 
 
-def extrapolate_to_touching(solid_fractions, values, degree):
+def extrapolate_to_touching(solid_fractions: Sequence[float], values: Sequence[float],
+                            degree: int) -> float:
     """K of the simple cubic array at touching (c = pi/6, g = 0) by extrapolation.
 
     A mesh of touching spheres is singular, so K is solved at c close to pi/6 and a
@@ -218,12 +239,14 @@ class CylinderArrayResult(_PeriodicArrayResult):
     F_over_mu_U: float
 
 
-def solve_cylinder_array(solid_fraction, mesh_size, viscosity=1e-3,
-                         body_force_density=1.0, cell_length=200e-6):
+def solve_cylinder_array(solid_fraction: float, mesh_size: float, viscosity: float = 1e-3,
+                         body_force_density: float = 1.0,
+                         cell_length: float = 200e-6) -> CylinderArrayResult:
     """Stokes flow across a square array of cylinders (direct solve, 2D).
 
     ``solid_fraction`` c = pi a^2 / L^2 in (0, pi/4); ``mesh_size`` over L in (0, 1];
-    flow along x driven by ``body_force_density`` f, N/m^3.
+    flow along x driven by ``body_force_density`` f, N/m^3 (> 0); ``viscosity`` mu,
+    Pa s (> 0); ``cell_length`` L, m (> 0).
 
     Returns
     -------
@@ -270,7 +293,7 @@ class ChannelResult:
     wall_time_s: float
     solution: object = field(repr=False, compare=False)
 
-    def write_vtk(self, path):
+    def write_vtk(self, path: str | os.PathLike[str]) -> None:
         """Velocity and pressure to VTK (see :func:`write_vtk`)."""
         write_vtk(self.solution, path)
 
@@ -296,12 +319,15 @@ def _channel_result(name, geometry, solution, mesh_size, viscosity,
         wall_time_s=time.perf_counter() - start, solution=solution)
 
 
-def solve_plane_channel(height, mesh_size, viscosity=1e-3, body_force_density=1.0,
-                        length=None):
+def solve_plane_channel(height: float, mesh_size: float, viscosity: float = 1e-3,
+                        body_force_density: float = 1.0,
+                        length: float | None = None) -> ChannelResult:
     """Plane Poiseuille flow: 2D channel of height H, walls at y = 0 and H.
 
     ``mesh_size`` over H in (0, 1]; ``length`` of the periodic cell (default H).
     Exact: u = f y (H - y) / (2 mu), Q = f H^3 / (12 mu) per unit depth.
+    ``height``, ``length`` in m (> 0); ``viscosity`` mu, Pa s (> 0);
+    ``body_force_density`` f along x, N/m^3 (> 0).
     """
     _check_common(viscosity, body_force_density)
     start = time.perf_counter()
@@ -319,12 +345,16 @@ def solve_plane_channel(height, mesh_size, viscosity=1e-3, body_force_density=1.
                            ratio * height**2 / 8.0, start)
 
 
-def solve_duct(half_width_y, half_width_z, mesh_size, viscosity=1e-3,
-               body_force_density=1.0, length=None, rtol=1e-8):
+def solve_duct(half_width_y: float, half_width_z: float, mesh_size: float,
+               viscosity: float = 1e-3, body_force_density: float = 1.0,
+               length: float | None = None, rtol: float = 1e-8) -> ChannelResult:
     """Flow in the rectangular duct -a < y < a, -b < z < b, periodic along x.
 
     ``mesh_size`` over min(a, b) in (0, 1]; exact solution from
     :func:`reference.analytic.duct_flow_rate` and :func:`~reference.analytic.duct_velocity`.
+    ``half_width_y`` a, ``half_width_z`` b and ``length`` (default min(a, b)) in m (> 0);
+    ``viscosity`` mu, Pa s (> 0); ``body_force_density`` f along x, N/m^3 (> 0);
+    ``rtol``: MINRES tolerance.
     """
     _check_common(viscosity, body_force_density)
     start = time.perf_counter()
@@ -346,11 +376,14 @@ def solve_duct(half_width_y, half_width_z, mesh_size, viscosity=1e-3,
         start)
 
 
-def solve_pipe(radius, mesh_size, viscosity=1e-3, body_force_density=1.0,
-               length=None, rtol=1e-8):
+def solve_pipe(radius: float, mesh_size: float, viscosity: float = 1e-3,
+               body_force_density: float = 1.0, length: float | None = None,
+               rtol: float = 1e-8) -> ChannelResult:
     """Hagen-Poiseuille flow in a circular pipe of radius R, periodic along x.
 
     ``mesh_size`` over R in (0, 1]; exact u = f (R^2 - r^2) / (4 mu).
+    ``radius`` R and ``length`` (default R) in m (> 0); ``viscosity`` mu, Pa s (> 0);
+    ``body_force_density`` f along x, N/m^3 (> 0); ``rtol``: MINRES tolerance.
     """
     _check_common(viscosity, body_force_density)
     start = time.perf_counter()

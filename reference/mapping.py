@@ -11,14 +11,29 @@ quadratically; iterates are not clipped (they converge to points of the closed
 reference simplex).
 """
 
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
 import numpy as np
 from skfem.mapping import MappingIsoparametric
+
+if TYPE_CHECKING:
+    from skfem import Mesh
 
 
 class MappingIsoparametricAffineStart(MappingIsoparametric):
     """``MappingIsoparametric`` with an affine first guess in :meth:`invF`."""
 
-    def invF(self, x, tind=None, newton_max_iters=50, newton_tol=1e-12):
+    def invF(self, x: np.ndarray, tind: np.ndarray | None = None, newton_max_iters: int = 50,
+             newton_tol: float = 1e-12) -> np.ndarray:
+        """Reference coordinates X of the global points ``x`` (m) on the elements ``tind``.
+
+        ``x`` and the result have shape (dim, len(tind), n_points); ``tind`` defaults to
+        every element.  Newton stops when the largest step is below ``newton_tol`` times
+        1 + max |X| of the affine first guess (reference coordinates, dimensionless) and
+        raises RuntimeError if it has not after ``newton_max_iters`` steps.
+        """
         mesh = self.mesh
         if tind is None:
             tind = np.arange(mesh.t.shape[1])
@@ -38,6 +53,6 @@ class MappingIsoparametricAffineStart(MappingIsoparametric):
                            f"{newton_tol} in {newton_max_iters} iterations")
 
 
-def affine_start_mapping(mesh):
+def affine_start_mapping(mesh: Mesh) -> MappingIsoparametricAffineStart:
     """The mapping of a second-order scikit-fem mesh, with the robust inverse."""
     return MappingIsoparametricAffineStart(mesh, mesh.elem(), mesh.bndelem)

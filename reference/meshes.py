@@ -13,15 +13,21 @@ diameter of a packed tube): one resolution number.  All lengths in m.
 packed bed), shrunk by :func:`shrink_spheres` so that contacts become gaps.
 """
 
+from __future__ import annotations
+
 import math
 import os
 import tempfile
 from contextlib import contextmanager
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import gmsh
 import numpy as np
 import skfem
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 #: largest solid fraction of a simple cubic array of spheres (touching), pi/6
 SPHERE_TOUCHING_FRACTION = math.pi / 6.0
@@ -59,11 +65,12 @@ class PeriodicMesh:
     length_scale: float
 
     @property
-    def dim(self):
+    def dim(self) -> int:
+        """Spatial dimension of the mesh, 2 or 3."""
         return self.mesh.dim()
 
     @property
-    def box_volume(self):
+    def box_volume(self) -> float:
         """Volume (3D) or area (2D) of the bounding box, m^3 or m^2."""
         return float(np.prod(np.subtract(self.upper, self.lower)))
 
@@ -296,17 +303,18 @@ def _wall_facets(mesh, lower, upper, periodic_axes):
     return facets[~periodic]
 
 
-def sphere_radius_from_fraction(solid_fraction, cell_length):
+def sphere_radius_from_fraction(solid_fraction: float, cell_length: float) -> float:
     """Radius of the sphere of a simple cubic cell: c = 4 pi a^3 / (3 L^3), m."""
     return cell_length * (3.0 * solid_fraction / (4.0 * math.pi)) ** (1.0 / 3.0)
 
 
-def cylinder_radius_from_fraction(solid_fraction, cell_length):
+def cylinder_radius_from_fraction(solid_fraction: float, cell_length: float) -> float:
     """Radius of the cylinder of a square cell: c = pi a^2 / L^2, m."""
     return cell_length * math.sqrt(solid_fraction / math.pi)
 
 
-def sphere_in_periodic_cube(solid_fraction, mesh_size, cell_length=1.0):
+def sphere_in_periodic_cube(solid_fraction: float, mesh_size: float,
+                            cell_length: float = 1.0) -> PeriodicMesh:
     """Periodic cube [0, L]^3 minus a sphere at its centre (simple cubic array).
 
     Parameters
@@ -338,10 +346,12 @@ def sphere_in_periodic_cube(solid_fraction, mesh_size, cell_length=1.0):
                               cell_length)
 
 
-def cylinder_in_periodic_square(solid_fraction, mesh_size, cell_length=1.0):
+def cylinder_in_periodic_square(solid_fraction: float, mesh_size: float,
+                                cell_length: float = 1.0) -> PeriodicMesh:
     """Periodic square [0, L]^2 minus a disc at its centre (square array of cylinders).
 
-    ``solid_fraction`` c = pi a^2 / L^2 in (0, pi/4); ``mesh_size`` over L in (0, 1].
+    ``solid_fraction`` c = pi a^2 / L^2 in (0, pi/4); ``mesh_size`` over L in (0, 1];
+    ``cell_length`` L, m (> 0).
     """
     if not 0.0 < solid_fraction < CYLINDER_TOUCHING_FRACTION:
         raise ValueError(f"solid_fraction must lie in (0, pi/4 = "
@@ -362,10 +372,11 @@ def cylinder_in_periodic_square(solid_fraction, mesh_size, cell_length=1.0):
                               cell_length)
 
 
-def plane_channel(height, mesh_size, length=None):
+def plane_channel(height: float, mesh_size: float, length: float | None = None) -> PeriodicMesh:
     """2D channel [0, length] x [0, height], periodic along x, walls at y = 0, height.
 
-    ``mesh_size`` is relative to ``height``; ``length`` defaults to ``height``.
+    ``mesh_size`` is relative to ``height``, in (0, 1]; ``length`` defaults to ``height``.
+    ``height`` and ``length`` in m (> 0).
     """
     _check_positive("height", height)
     _check_mesh_size(mesh_size)
@@ -378,10 +389,12 @@ def plane_channel(height, mesh_size, length=None):
         return _mesh_and_load(2, mesh_size, (0.0, 0.0), (ratio, 1.0), (0,), height)
 
 
-def rectangular_duct(half_width_y, half_width_z, mesh_size, length=None):
+def rectangular_duct(half_width_y: float, half_width_z: float, mesh_size: float,
+                     length: float | None = None) -> PeriodicMesh:
     """Duct [0, length] x [-a, a] x [-b, b], periodic along x, walls on the sides.
 
-    ``mesh_size`` is relative to the smaller half-width; ``length`` defaults to it.
+    ``mesh_size`` is relative to the smaller half-width, in (0, 1]; ``length`` defaults
+    to it.  ``half_width_y`` a, ``half_width_z`` b and ``length`` in m (> 0).
     """
     _check_positive("half_width_y", half_width_y)
     _check_positive("half_width_z", half_width_z)
@@ -397,10 +410,11 @@ def rectangular_duct(half_width_y, half_width_z, mesh_size, length=None):
                               scale)
 
 
-def circular_pipe(radius, mesh_size, length=None):
+def circular_pipe(radius: float, mesh_size: float, length: float | None = None) -> PeriodicMesh:
     """Pipe of radius R along x on [0, length], periodic along x.
 
-    ``mesh_size`` is relative to R; ``length`` defaults to R.
+    ``mesh_size`` is relative to R, in (0, 1]; ``length`` defaults to R.  ``radius`` R
+    and ``length`` in m (> 0).
     """
     _check_positive("radius", radius)
     _check_mesh_size(mesh_size)
@@ -476,7 +490,7 @@ class PackedTubeGeometry:
     z_shift: float = 0.0
 
     @property
-    def porosity(self):
+    def porosity(self) -> float:
         """Exact void fraction of the tube minus the shrunk spheres.
 
         Every shrunk sphere lies inside the tube and none overlap (checked), and a
@@ -488,7 +502,8 @@ class PackedTubeGeometry:
         return 1.0 - solid / (math.pi * self.tube_radius**2 * self.length)
 
 
-def shrink_spheres(tube_radius, length, centres, radii, shrink=DEFAULT_SHRINK):
+def shrink_spheres(tube_radius: float, length: float, centres: ArrayLike, radii: ArrayLike,
+                   shrink: float = DEFAULT_SHRINK) -> PackedTubeGeometry:
     """Check a bed and shrink its spheres about their centres by the factor 1 - shrink.
 
     Parameters
@@ -555,7 +570,7 @@ def shrink_spheres(tube_radius, length, centres, radii, shrink=DEFAULT_SHRINK):
                               float(sphere_gap[2]), float(wall_gap.min(initial=math.inf)))
 
 
-def periodic_plane_shift(length, z, radii, clearance):
+def periodic_plane_shift(length: float, z: ArrayLike, radii: ArrayLike, clearance: float) -> float:
     """The smallest shift s >= 0 (m) with every surface ``clearance`` away from the planes.
 
     A periodic slice of a bed is the same bed for any origin along z, so where a sphere's
@@ -563,7 +578,9 @@ def periodic_plane_shift(length, z, radii, clearance):
     refuses: the plane would cut it in a tiny circle, sliver faces) the slice can be
     translated instead.  With z' = (z + s) mod L the forbidden shifts are those with
     |z' - r| or |z' + r - L| under ``clearance`` for some sphere: two intervals per
-    sphere; the answer is 0 or the upper end of one of them.
+    sphere; the answer is 0 or the upper end of one of them.  ``length`` L, m (> 0);
+    ``z``: the spheres' centres along the axis, m; ``radii`` and ``clearance``, m.
+    Raises ValueError when no shift is allowed.
 
     >>> periodic_plane_shift(1.0, [0.5], [0.2], 0.01)
     0.0
@@ -611,8 +628,9 @@ def _smallest_sphere_gap(centres, radii, length):
     return best
 
 
-def packed_tube(tube_radius, length, centres, radii, mesh_size, shrink=DEFAULT_SHRINK,
-                contact_size=None):
+def packed_tube(tube_radius: float, length: float, centres: ArrayLike, radii: ArrayLike,
+                mesh_size: float, shrink: float = DEFAULT_SHRINK,
+                contact_size: float | None = None) -> tuple[PeriodicMesh, PackedTubeGeometry, int]:
     """Periodic slice of a cylindrical tube (axis z) minus a set of shrunk spheres.
 
     The tube x^2 + y^2 < R^2, 0 < z < L is periodic along z (faces z = 0 and z = L
@@ -623,7 +641,8 @@ def packed_tube(tube_radius, length, centres, radii, mesh_size, shrink=DEFAULT_S
     returned geometry's ``z_shift``).  The model is built in units of the mean sphere diameter
     d_p, the bed's length scale, and ``mesh_size`` is the largest element edge over
     d_p, in (0, 1] (over the tube radius R for an empty tube, n = 0: the Poiseuille
-    check).
+    check).  ``tube_radius``, ``length``, ``centres``, ``radii`` (m) and ``shrink``
+    as in :func:`shrink_spheres`.
 
     Near-contacts: ``contact_size`` (over d_p) refines them down to that size
     (:func:`_refine_bed_contacts`); None leaves them at ``mesh_size``, where the gaps

@@ -9,15 +9,26 @@ coordinates modulo the period.  The result is a sparse 0/1 matrix ``P`` of shape
 and the periodic system is ``P.T @ A @ P``.
 """
 
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
 import numpy as np
 import scipy.sparse as sp
-from skfem import ElementVector
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
+from skfem import ElementVector
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    from numpy.typing import ArrayLike
+    from skfem import Basis
 
 
-def periodic_dof_map(dof_locations, components, lower, upper, periodic_axes,
-                     tolerance):
+def periodic_dof_map(dof_locations: ArrayLike, components: ArrayLike, lower: ArrayLike,
+                     upper: ArrayLike, periodic_axes: Sequence[int],
+                     tolerance: float) -> sp.csr_matrix:
     """Sparse map from the periodic (reduced) DOFs to all DOFs.
 
     Two DOFs are the same periodic DOF when they belong to the same field component
@@ -100,11 +111,14 @@ def periodic_dof_map(dof_locations, components, lower, upper, periodic_axes,
                          shape=(n_dofs, order.size))
 
 
-def basis_periodic_map(basis, lower, upper, periodic_axes, tolerance):
+def basis_periodic_map(basis: Basis, lower: ArrayLike, upper: ArrayLike,
+                       periodic_axes: Sequence[int], tolerance: float) -> sp.csr_matrix:
     """:func:`periodic_dof_map` for a scikit-fem basis (scalar or ``ElementVector``).
 
     The component of each DOF comes from ``basis.split_indices()`` for a vector
-    element, so that DOFs of different velocity components never merge.
+    element, so that DOFs of different velocity components never merge.  ``lower``,
+    ``upper`` (m), ``periodic_axes`` and ``tolerance`` (m, > 0) as there; returns the
+    sparse (n_dofs, n_reduced) map.
     """
     n_dofs = basis.N
     components = np.zeros(n_dofs, dtype=int)

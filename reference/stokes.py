@@ -26,20 +26,41 @@ velocity block, one V-cycle per application; the pressure Schur complement
 B (mu A)^-1 B^T is spectrally equivalent to M_p / mu.
 """
 
+from __future__ import annotations
+
 import time
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pyamg
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-from skfem import (Basis, BilinearForm, ElementTetP1, ElementTetP2, ElementTriP1,
-                   ElementTriP2, ElementVector, FacetBasis, Functional, LinearForm,
-                   asm)
+from skfem import (
+    Basis,
+    BilinearForm,
+    ElementTetP1,
+    ElementTetP2,
+    ElementTriP1,
+    ElementTriP2,
+    ElementVector,
+    FacetBasis,
+    Functional,
+    LinearForm,
+    asm,
+)
 from skfem.helpers import ddot, div, grad
 
 from .mapping import affine_start_mapping
 from .periodic import basis_periodic_map
+
+if TYPE_CHECKING:
+    from typing import Literal
+
+    from numpy.typing import ArrayLike
+    from skfem import Mesh
+
+    from .meshes import PeriodicMesh
 
 
 @BilinearForm
@@ -91,20 +112,20 @@ class StokesSolution:
     assembly_time_s: float
     solve_time_s: float
 
-    def fluid_volume(self):
+    def fluid_volume(self) -> float:
         """Volume (3D) or area (2D) of the fluid mesh, m^3 or m^2."""
         return float(Functional(lambda w: 1.0 + 0.0 * w.x[0]).assemble(
             self.pressure_basis))
 
-    def velocity_integral(self):
-        """Integral of each velocity component over the fluid, m^4/s (3D)."""
+    def velocity_integral(self) -> np.ndarray:
+        """Integral of each velocity component over the fluid, m^4/s (3D), m^3/s (2D)."""
         basis = self.velocity_basis
         u = basis.interpolate(self.velocity)
         return np.array([Functional(lambda w, i=i: w["u"][i]).assemble(basis, u=u)
                          for i in range(basis.mesh.dim())])
 
-    def wall_force(self):
-        """Force of the fluid on the no-slip walls, split into its parts, N (3D).
+    def wall_force(self) -> tuple[np.ndarray, np.ndarray]:
+        """Force of the fluid on the no-slip walls, split into its parts, N (3D), N/m (2D).
 
         F = int_walls sigma . n_s dS with n_s the normal out of the wall into the
         fluid (minus the mesh's outward normal n) and sigma = -p I + mu (grad u +
@@ -142,7 +163,7 @@ class StokesSolution:
                 np.array([viscous_part(i) for i in range(dim)]))
 
 
-def taylor_hood_bases(mesh):
+def taylor_hood_bases(mesh: Mesh) -> tuple[Basis, Basis]:
     """P2 velocity and P1 pressure bases (isoparametric on a second-order mesh)."""
     if mesh.dim() == 3:
         velocity_element, pressure_element = ElementVector(ElementTetP2()), ElementTetP1()
@@ -156,8 +177,9 @@ def taylor_hood_bases(mesh):
     return velocity_basis, pressure_basis
 
 
-def solve_stokes(geometry, viscosity, body_force, solver="auto", rtol=1e-8,
-                 maxiter=1000):
+def solve_stokes(geometry: PeriodicMesh, viscosity: float, body_force: ArrayLike,
+                 solver: Literal["auto", "direct", "minres"] = "auto", rtol: float = 1e-8,
+                 maxiter: int = 1000) -> StokesSolution:
     """Solve steady Stokes flow on a :class:`reference.meshes.PeriodicMesh`.
 
     Parameters
