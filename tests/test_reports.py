@@ -35,7 +35,10 @@ def references(monkeypatch):
             return {"flow_rate": 1.0}
         return {}
 
+    from validation import claims as machinery
+
     monkeypatch.setattr(claims_module, "reference_values", values)
+    monkeypatch.setattr(machinery, "reference_values", values)
     monkeypatch.setattr(figures, "reference_values", values)
 
 
