@@ -37,6 +37,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 
+import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
@@ -179,11 +180,9 @@ CAPTIONS.update({
         "at the porosity of each generated packing (Lubachevsky-Stillinger, validation.beds.packing; the seed used "
         "tomography beds). Right: mean porosity of the packings and of the SPH particles (sum m/rho over the "
         "tube volume; the lattice does not fill the pores exactly) against Foumeny's correlation (seed eq 7). "
-        "Read the SPH points with the bed resolution study below: on its packing (D/dp = 5.2) the SPH k is "
-        "2.9 x the FEM's at d_p = 6.2 h (32 across) and within 5 % of it only from d_p ~ 15 h (80 across); at "
-        "a fixed number of particles across D, d_p spans fewer smoothing lengths the larger D/dp (4.8 h at "
-        "D/dp = 6.6, where the SPH k is 4.6 x the FEM's), so those SPH values are under-resolved upper "
-        "values, not predictions."),
+        "Filled markers: runs at or beyond the resolution the suite measured to resolve the case "
+        "(validation.resolution); open markers: not resolved, to be read as under-resolved values, not "
+        "predictions."),
     BED_DARCY_TITLE: (
         "dP/L = rho g against the tube superficial velocity of each steady SPH run (4 velocities per bed), "
         "with the least-squares line through the origin and its R^2 (centred)."),
@@ -200,11 +199,9 @@ CAPTIONS.update({
         "comparison, over the D/dp they cover. In the Darcy limit Mehta-Hawley's and Reichelt's permeabilities "
         "are the same function (K = 150 A_w^2; they differ only in the inertial term), so their rows coincide; "
         "the seed's different numbers for the two cannot come from these forms at low Re. Against the seed: "
-        "the FEM rows agree in part (Reichelt's wall correction far closer than Foumeny's; Ergun off by tens "
-        "of per cent at small D/dp), but find Cheng's and Eisfeld-Schnitzlein's as close as Reichelt's, where "
-        "the seed has them 160-344 % off; and the SPH at the seed's resolution does not approach Ergun above "
-        "D/dp = 10 as the seed's does (claim sph-beds-ergun-large-ratio): there d_p spans 2-3 smoothing "
-        "lengths, where the study bed's SPH k is several times too high."),
+        "the seed has Reichelt 50 % / 26 % (average / median), Foumeny 87 % / 91 % and the others 160-344 % "
+        "median. 'resolved beds' counts the runs at or beyond the resolution the suite measured to resolve "
+        "a bed (validation.resolution)."),
     BED_STUDY_TITLE: (
         "D/dp = 5.2, 3.25 d_p long (validation.study.instances.BED_STUDY): the same 75 spheres at every SPH "
         "resolution and in the FEM mesh (spheres shrunk by 1 %). The Richardson value and its GCI are from "
@@ -258,10 +255,57 @@ def collect_report(table: pd.DataFrame, tier: str) -> Report:
 # --- rendering -----------------------------------------------------------------------
 
 
-def _caption(title: str) -> str:
+def _bed_study_sentence(table: pd.DataFrame) -> str:
+    """What the bed resolution study of this campaign says about the SPH points, from its runs."""
+    sph, fem = figures.bed_study_runs(table)
+    if sph.empty or fem.empty:
+        return "This campaign has no SPH and FEM runs of the bed resolution study to read the SPH points with."
+    k_fem = float(fem["permeability"].iloc[-1])
+    ratio = sph["permeability"].to_numpy(float) / k_fem
+    spans = sph["d_p_over_h"].to_numpy(float) if "d_p_over_h" in sph else np.full(len(sph), np.nan)
+    parts = [f"{r:.2f} x at {n:g} across (d_p = {s:.1f} h)"
+             for r, n, s in zip(ratio, sph["resolution"].to_numpy(float), spans)]
+    return (f"On the study bed's packing (D/dp = 5.2) the SPH k against the finest FEM "
+            f"({fem['resolution'].iloc[-1]:g} elements per d_p) is " + ", ".join(parts) + ".")
+
+
+def _bed_sweep_sentence(table: pd.DataFrame) -> str:
+    """SPH against FEM on the same packing for each swept bed where both ran, from the table."""
+    rows = figures._bed_runs(table)
+    if rows.empty:
+        return ""
+    sph, fem = rows[rows["backend"] == "sph"], rows[rows["backend"] == "fem"]
+    keys = ["param_diameter_ratio", "param_length_in_particle_diameters", "param_packing_seed"]
+    both = sph.merge(fem, on=keys, suffixes=("_sph", "_fem"))
+    if both.empty:
+        return ""
+    parts = []
+    for _, row in both.sort_values("param_diameter_ratio").iterrows():
+        span = row.get("d_p_over_h_sph", float("nan"))
+        span_text = f", d_p = {span:.1f} h" if np.isfinite(span) else ""
+        parts.append(f"D/dp = {row['param_diameter_ratio']:g}: {row['permeability_sph'] / row['permeability_fem']:.2f} x"
+                     f"{span_text}")
+    return " SPH k over the FEM's on the same packing, beds " + "; ".join(parts) + "."
+
+
+#: Captions that quote numbers are computed from the campaign table they describe.
+COMPUTED_CAPTIONS = {
+    BED_PERMEABILITY_TITLE: lambda table: f"{CAPTIONS[BED_PERMEABILITY_TITLE]} {_bed_study_sentence(table)}"
+                                          f"{_bed_sweep_sentence(table)}",
+    BED_STUDY_TITLE: lambda table: f"{CAPTIONS[BED_STUDY_TITLE]} {_bed_study_sentence(table)}",
+}
+
+
+def _caption(title: str, table: pd.DataFrame | None = None) -> str:
     if title.startswith("Convergence: "):
         return ("Relative error against the reference value, log-log, with the least-squares order "
-                "(validation.convergence.fit_order_loglog; h = 1 / resolution).")
+                "(validation.convergence.fit_order_loglog; h = 1 / resolution). Filled markers: resolved runs "
+                "(validation.resolution); open: not resolved or not studied.")
+    if title in COMPUTED_CAPTIONS and table is not None:
+        try:
+            return COMPUTED_CAPTIONS[title](table)
+        except Exception as error:  # a caption must not take the report down
+            return f"{CAPTIONS.get(title, '')} (numbers unavailable: {type(error).__name__}: {error})"
     return CAPTIONS.get(title, "")
 
 
@@ -340,8 +384,8 @@ def report_sections(report: Report) -> list[Section]:
     sections.append(Section("Grid convergence (GCI)", gci))
     if report.tables:
         sections.append(Section("Tables", [table_block(frame.columns, frame.itertuples(index=False), title=title,
-                                                       caption=_caption(title)) for title, frame in report.tables]))
-    sections.append(Section("Figures", [FigureBlock(title, fig, _caption(title)) for title, fig in report.figures]))
+                                                       caption=_caption(title, report.table)) for title, frame in report.tables]))
+    sections.append(Section("Figures", [FigureBlock(title, fig, _caption(title, report.table)) for title, fig in report.figures]))
     runs = _run_summary(report.table)
     sections.append(Section("Runs", [table_block(runs.columns, runs.itertuples(index=False))]))
     if report.notes:

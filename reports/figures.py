@@ -58,6 +58,26 @@ def _ok(table: pd.DataFrame) -> pd.DataFrame:
     return table[table["status"] == "ok"]
 
 
+def resolved_mask(rows: pd.DataFrame) -> np.ndarray:
+    """True for the runs whose record says they are resolved (``resolved`` column), else False.
+
+    A run without the column, or with ``resolved`` None (no threshold measured), counts as
+    not shown to be resolved.
+    """
+    if "resolved" not in rows:
+        return np.zeros(len(rows), dtype=bool)
+    return rows["resolved"].map(lambda value: value is True or value == 1.0 or value == "True").to_numpy(bool)
+
+
+def _points(plot: Any, x: Any, y: Any, marker: str, resolved: np.ndarray, label: str, **style: Any) -> None:
+    """Points drawn filled where resolved and open where not, one legend entry for each kind present."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    for keep, kind, face in ((resolved, "resolved", None), (~resolved, "not resolved", "none")):
+        if keep.any():
+            extra = {} if face is None else {"mfc": face}
+            plot(x[keep], y[keep], marker, label=f"{label}, {kind}", **style, **extra)
+
+
 def _case_of(row: pd.Series) -> Any:
     """Rebuild the case of a table row from its ``param_*`` columns."""
     cls = CASES[row["case"]]
@@ -108,7 +128,8 @@ def convergence_series(table: pd.DataFrame) -> list[dict[str, Any]]:
                 except ValueError:
                     order = None
                 series.append({"case": case, "backend": backend, "quantity": quantity,
-                               "resolution": resolution, "value": value, "reference": reference, "order": order})
+                               "resolution": resolution, "value": value, "reference": reference, "order": order,
+                               "resolved": resolved_mask(rows)})
     return series
 
 
@@ -119,7 +140,9 @@ def convergence_figures(table: pd.DataFrame) -> list[tuple[str, Figure]]:
         error = np.abs(item["value"] - item["reference"]) / abs(item["reference"])
         fig = Figure(figsize=(5.5, 4.0), layout="constrained")
         ax = fig.add_subplot()
-        ax.loglog(item["resolution"], error, _MARKERS.get(item["backend"], "^") + "-", label=item["backend"])
+        ax.loglog(item["resolution"], error, "-", color="0.6", lw=0.8)
+        _points(ax.loglog, item["resolution"], error, _MARKERS.get(item["backend"], "^"), item["resolved"],
+                item["backend"], color="C0", ms=7)
         if item["order"] is not None and np.all(error > 0):
             n = item["resolution"]
             fit = error[-1] * (n / n[-1]) ** (-item["order"])
@@ -163,7 +186,8 @@ def drag_coefficient_figure(table: pd.DataFrame, re_range: tuple[float, float] =
         for backend, group in rows.groupby("backend"):
             finest = group.sort_values("resolution").groupby("param_re").tail(1)
             cd = [drag_coefficient_from_K(k, r) for k, r in zip(finest["K"], finest["param_re"])]
-            ax.loglog(finest["param_re"], cd, _MARKERS.get(backend, "^"), label=f"{backend} (this suite)")
+            _points(ax.loglog, finest["param_re"], cd, _MARKERS.get(backend, "^"), resolved_mask(finest),
+                    f"{backend} (this suite)", ms=7, color="C0" if backend == "fem" else "C1")
             if backend == "fem" and len(finest) == 1:
                 # The FEM solves Stokes flow: K does not depend on Re, so one run gives the whole line.
                 K = float(finest["K"].iloc[0])
@@ -297,14 +321,14 @@ def bed_permeability_figure(table: pd.DataFrame) -> Figure | None:
     several = lengths.nunique(dropna=False) > 1
     for (backend, length), group in rows.groupby([rows["backend"], lengths], dropna=False):
         label = f"{backend}, beds {length:g} d_p long" if several else f"{backend} (this suite)"
-        ax.semilogy(group["param_diameter_ratio"], group["permeability"] * 1e6, _MARKERS.get(backend, "^"),
-                    ms=8, mfc="none", mew=1.5, label=label)
+        _points(ax.semilogy, group["param_diameter_ratio"], group["permeability"], _MARKERS.get(backend, "^"),
+                resolved_mask(group), label, ms=8, mew=1.5, color="C0" if backend == "fem" else "C1")
     if "ergun_permeability" in rows:
-        ax.semilogy(ratio, rows["ergun_permeability"] * 1e6, "ks--", mfc="none", label="Ergun (seed eq 2)")
+        ax.semilogy(ratio, rows["ergun_permeability"], "ks--", mfc="none", label="Ergun (seed eq 2)")
     for number, (name, column) in enumerate(_correlation_columns(rows).items()):
-        ax.semilogy(ratio, rows[column].astype(float) * 1e6, ".:", color=f"C{number + 2}", lw=0.8, label=name)
+        ax.semilogy(ratio, rows[column].astype(float), ".:", color=f"C{number + 2}", lw=0.8, label=name)
     ax.set_xlabel("D / d_p")
-    ax.set_ylabel("permeability k [mm^2]")
+    ax.set_ylabel("permeability k [m^2]")
     ax.set_title("Permeability against D/dp (seed Figs 6-7)", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)
@@ -424,6 +448,7 @@ def bed_correlation_table(table: pd.DataFrame) -> pd.DataFrame | None:
             seed_avg, seed_median = SEED_CORRELATION_DIFFERENCES.get(name, _SEED_OTHERS if name != "Ergun"
                                                                      else ("-", "-"))
             records.append({"against": backend, "correlation": name, "beds": int(diff.size),
+                            "resolved beds": int(resolved_mask(runs).sum()),
                             "D/dp": ratios,
                             # one decimal: the seed's columns are whole per cent
                             "average difference [%]": round(float(diff.mean()), 1) if diff.size else float("nan"),
@@ -476,23 +501,25 @@ def bed_resolution_figure(table: pd.DataFrame) -> Figure | None:
     k = sph["permeability"].to_numpy(float)
     fig = Figure(figsize=(10.0, 4.2), layout="constrained")
     ax, ax_err = fig.subplots(1, 2)
-    ax.plot(n, k * 1e12, "o-", mfc="none", ms=7, label="SPH")
+    ax.plot(n, k, "-", color="0.6", lw=0.8)
+    _points(ax.plot, n, k, "o", resolved_mask(sph), "SPH", ms=7, color="C1")
     for number, (_, row) in enumerate(fem.iterrows()):
-        ax.axhline(row["permeability"] * 1e12, color="C1", lw=0.8 + 0.5 * number, ls="--",
+        ax.axhline(row["permeability"], color="C0", lw=0.8 + 0.5 * number, ls="--",
                    label=f"FEM, {row['resolution']:g} elements per d_p")
     study = bed_study_convergence(table)
     if study is not None and np.isfinite(study.extrapolated):
         band = study.uncertainty if np.isfinite(study.uncertainty) else 0.0  # absolute, >= 0
-        ax.errorbar([n.max() * 1.15], [study.extrapolated * 1e12], yerr=[[band * 1e12], [band * 1e12]], fmt="D",
+        ax.errorbar([n.max() * 1.15], [study.extrapolated], yerr=[[band], [band]], fmt="D",
                     color="C2", capsize=4, label=f"SPH Richardson (order {study.observed_order:.2f}) +- GCI")
     ax.set_xlabel("SPH particles across the tube")
-    ax.set_ylabel("permeability k [1e-12 m^2]")
+    ax.set_ylabel("permeability k [m^2]")
     ax.set_title("Bed resolution study, D/dp = 5.2, one packing", fontsize=10)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7)
     if not fem.empty:
         error = np.abs(k / float(fem["permeability"].iloc[-1]) - 1.0)
-        ax_err.loglog(n, error, "o-", mfc="none", label="SPH against the finest FEM")
+        ax_err.loglog(n, error, "-", color="0.6", lw=0.8)
+        _points(ax_err.loglog, n, error, "o", resolved_mask(sph), "SPH against the finest FEM", ms=7, color="C1")
         ax_err.set_xlabel("SPH particles across the tube")
         ax_err.set_ylabel("|k_SPH / k_FEM - 1|")
         ax_err.grid(True, which="both", alpha=0.3)

@@ -273,7 +273,7 @@ def test_permeability_figure_keeps_a_bed_of_another_length_apart():
     assert len(figures._bed_runs(table)) == 2
     fig = figures.bed_permeability_figure(table)
     labels = [text.get_text() for text in fig.axes[0].get_legend().get_texts()]
-    assert "sph, beds 2.2 d_p long" in labels and "sph, beds 3.25 d_p long" in labels
+    assert "sph, beds 2.2 d_p long, not resolved" in labels and "sph, beds 3.25 d_p long, not resolved" in labels
 
 
 def test_bed_resolution_study_is_drawn_and_tabulated_against_the_fem_on_its_packing():
@@ -296,3 +296,27 @@ def test_bed_resolution_study_is_drawn_and_tabulated_against_the_fem_on_its_pack
     # two SPH runs are no study, and without SPH runs there is nothing to draw
     assert figures.bed_study_convergence(table.iloc[[2, 3, 4, 5]]) is None
     assert figures.bed_resolution_figure(table[table["backend"] == "fem"]) is None
+
+
+def test_figures_mark_unresolved_runs_with_open_markers():
+    rows = pd.DataFrame({"resolved": [True, False, None, np.nan]})
+    assert figures.resolved_mask(rows).tolist() == [True, False, False, False]
+    assert figures.resolved_mask(pd.DataFrame({"x": [1.0]})).tolist() == [False]
+    fig = figures.Figure()
+    ax = fig.add_subplot()
+    figures._points(ax.plot, [1, 2, 3], [1, 2, 3], "o", np.array([True, False, False]), "sph")
+    lines = {line.get_label(): line for line in ax.get_lines()}
+    assert set(lines) == {"sph, resolved", "sph, not resolved"}
+    assert lines["sph, not resolved"].get_markerfacecolor() == "none"
+    assert len(lines["sph, not resolved"].get_xdata()) == 2
+
+
+def test_bed_captions_quote_the_numbers_of_the_table_they_describe():
+    from validation.study.instances import BED_STUDY
+
+    table = pd.DataFrame([_row(BED_STUDY, "sph", n, permeability=k, d_p_over_h=n / 5.2, resolved=n >= 80)
+                          for n, k in ((32.0, 5.6e-12), (80.0, 2.0e-12))]
+                         + [_row(BED_STUDY, "fem", 6.0, permeability=1.94e-12)])
+    caption = build._caption(build.BED_STUDY_TITLE, table)
+    assert "2.89 x at 32 across (d_p = 6.2 h)" in caption and "1.03 x at 80 across (d_p = 15.4 h)" in caption
+    assert "no SPH and FEM runs" in build._caption(build.BED_STUDY_TITLE, table[table["backend"] == "sph"])
