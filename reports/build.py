@@ -7,7 +7,9 @@ Runs (or reads back from the cache) the campaign of a tier, evaluates the claims
 * ``DIR/report.pdf``: the same sections typeset with reportlab (:mod:`reports.pdf`): a
   title page with the verdicts, a table of contents, wrapped tables, each figure with its
   caption, page numbers (no LaTeX, no system package);
-* ``DIR/results.csv``: the tidy campaign table;
+* ``DIR/results.csv``: the tidy campaign table, one row per run (scalar quantities), with
+  ``results.series.csv`` (profiles and per-velocity series, one row per value) and
+  ``results.columns.csv`` (unit and meaning of every column) beside it (:mod:`validation.tables`);
 * ``DIR/claims.json``: one record per claim (:mod:`reports.records`).
 
 Both documents render the one list of sections that :func:`report_sections` builds.
@@ -50,6 +52,7 @@ from validation.campaign import campaign_executor, run_campaign  # noqa: E402
 from validation.claims import Claim, evaluate_claims  # noqa: E402
 from validation.study.claims import claims_for_tier  # noqa: E402
 from validation.study.tiers import tier_specs  # noqa: E402
+from validation.tables import write_results  # noqa: E402
 
 __all__ = ["Report", "build_report", "collect_report", "main", "provenance", "report_sections", "verdict_counts"]
 
@@ -459,7 +462,7 @@ def build_report(tier: str = "quick", out: str | os.PathLike[str] = "out", cache
     report.provenance["cache directory"] = str(Path(cache_dir) if cache_dir else default_cache_dir())
     paths = {"csv": out_dir / "results.csv", "claims": out_dir / "claims.json", "html": out_dir / "report.html",
              "pdf": out_dir / "report.pdf"}
-    table.to_csv(paths["csv"], index=False)
+    _, paths["series"], paths["columns"] = write_results(table, paths["csv"])
     records.write_claims_json(report.claims, paths["claims"])
     paths["html"].write_text(render_html(report), encoding="utf-8")
     render_pdf(report, paths["pdf"])

@@ -41,6 +41,10 @@ QUANTITIES: dict[str, Quantity] = {
     "git_commit": _Q("", "commit of the code that computed the result"),
     "cache_key": _Q("", "SHA-256 of the run's identity (validation.cache.run_identity)"),
     "cached": _Q("", "whether the result was read from the cache"),
+    # the long table of series (validation.tables)
+    "series": _Q("", "the column a series belongs to (its unit is that column's)"),
+    "index": _Q("1", "position of the value in its series"),
+    "value": _Q("", "one element of the series, in the unit of its column (flags as 1 or 0)"),
     # periodic arrays
     "K": _Q("1", "drag factor F / (6 pi mu a U), U superficial (sphere array)"),
     "F_over_mu_U": _Q("1", "drag per unit length over mu U (cylinder array)"),

@@ -1,0 +1,37 @@
+"""The results files round-trip through pandas: scalars wide, series long, a unit for every column."""
+
+import pandas as pd
+
+from validation.tables import read_results, split_series, write_results
+
+
+def _table():
+    return pd.DataFrame({
+        "cache_key": ["k1", "k2", None], "case": ["packed-bed", "pipe", "pipe"], "backend": ["sph", "fem", "sph"],
+        "resolution": [24.0, 4.0, 8.0], "status": ["ok", "ok", "error"], "permeability": [8.1e-12, None, None],
+        "darcy_velocity": [[2.5e-5, 5e-5], None, None], "steady_per_velocity": [[True, False], None, None],
+        "profile_velocity": [None, [0.0, 1.5, 0.0], None]})
+
+
+def test_results_round_trip_and_series_are_a_long_table(tmp_path):
+    table = _table()
+    main, series, columns = write_results(table, tmp_path / "results.csv")
+    scalars = pd.read_csv(main)
+    assert "darcy_velocity" not in scalars and scalars["permeability"].iloc[0] == 8.1e-12
+    long = pd.read_csv(series)
+    assert set(long["series"]) == {"darcy_velocity", "steady_per_velocity", "profile_velocity"}
+    assert long[long["series"] == "profile_velocity"]["value"].tolist() == [0.0, 1.5, 0.0]
+    back = read_results(main)
+    assert back["darcy_velocity"].iloc[0] == [2.5e-5, 5e-5] and back["profile_velocity"].iloc[1] == [0.0, 1.5, 0.0]
+    assert back["steady_per_velocity"].iloc[0] == [1, 0] and back["darcy_velocity"].iloc[2] is None
+    dictionary = pd.read_csv(columns)
+    assert dictionary.set_index("column").loc["permeability", "unit"] == "m^2"
+    assert not (dictionary["unit"] == "?").any(), dictionary[dictionary["unit"] == "?"]
+
+
+def test_a_table_without_series_has_an_empty_series_file(tmp_path):
+    table = _table().drop(columns=["darcy_velocity", "steady_per_velocity", "profile_velocity"])
+    scalars, series = split_series(table)
+    assert series.empty and list(scalars.columns) == list(table.columns)
+    main, _, _ = write_results(table, tmp_path / "r.csv")
+    assert list(read_results(main).columns) == list(table.columns)
