@@ -58,7 +58,7 @@ def _pdf_pages(path):
 
 def test_report_files_are_written_and_html_is_self_contained(references, tmp_path):
     paths = build.build_report(out=tmp_path, table=_table())
-    assert set(paths) == {"csv", "claims", "html", "pdf"} and all(p.exists() for p in paths.values())
+    assert set(paths) == {"csv", "series", "columns", "claims", "html", "pdf"} and all(p.exists() for p in paths.values())
     text = paths["html"].read_text()
     # Self-contained: every image inline, nothing fetched from elsewhere.
     sources = re.findall(r"src='([^']*)'", text)
