@@ -118,7 +118,7 @@ def imported_modules(roots: Iterable[str], root: Path = REPO_ROOT) -> tuple[dict
 
     >>> files, others = imported_modules(["validation.beds.darcy"])
     >>> sorted(files), sorted(others)
-    (['validation', 'validation.beds', 'validation.beds.darcy'], ['__future__', 'numpy'])
+    (['validation', 'validation.beds', 'validation.beds.darcy'], ['__future__', 'importlib', 'numpy'])
     """
     files: dict[str, Path] = {}
     others: set[str] = set()
