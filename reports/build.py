@@ -56,12 +56,28 @@ from validation.tables import write_results  # noqa: E402
 
 __all__ = ["Report", "build_report", "collect_report", "main", "provenance", "report_sections", "verdict_counts"]
 
-_PACKAGES = ("mpbed-vv", "numpy", "scipy", "numba", "pyamg", "scikit-fem", "gmsh", "meshio", "fluids",
-             "pandas", "matplotlib", "dask", "distributed")
+# What the report itself draws and schedules with, beside the libraries the backends import.
+_PACKAGES = ("mpbed-vv", "pandas", "matplotlib", "reportlab", "dask", "distributed")
+_THREAD_VARIABLES = ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+def _computing_libraries() -> dict[str, str]:
+    """Versions of every distribution a registered backend's runs import (validation.cache), by name."""
+    from validation.cache import distribution_versions, imported_modules
+
+    names: set[str] = set()
+    for backend in BACKENDS.values():
+        _, others = imported_modules([type(backend).__module__])
+        names |= others
+    return distribution_versions(names)
 
 
 def provenance() -> dict[str, str]:
-    """Package versions, git commit, code version, machine and date of this build."""
+    """Library versions, thread settings, git commit, code version, machine and date of this build.
+
+    The libraries are every distribution the backends' runs import (found as the cache key
+    finds them: :func:`validation.cache.imported_modules`) and those the report uses.
+    """
     info: dict[str, str] = {
         "date (UTC)": dt.datetime.now(dt.timezone.utc).strftime("%Y-%m-%d %H:%M:%S"),
         "code version": code_version(),
@@ -70,11 +86,19 @@ def provenance() -> dict[str, str]:
         "platform": platform.platform(),
         "machine": f"{platform.machine()}, {os.cpu_count()} CPU cores",
     }
+    for variable in _THREAD_VARIABLES:
+        info[f"threads: {variable}"] = os.environ.get(variable, "unset (the library's default)")
     for package in _PACKAGES:
         try:
             info[package] = importlib.metadata.version(package)
         except importlib.metadata.PackageNotFoundError:
             info[package] = "not installed"
+    try:
+        libraries = _computing_libraries()
+    except Exception as error:  # provenance must not take the report down
+        info["computing libraries"] = f"unavailable: {type(error).__name__}: {error}"
+    else:
+        info.update({name: version for name, version in libraries.items() if name not in info})
     return info
 
 
