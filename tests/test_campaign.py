@@ -5,7 +5,6 @@ from __future__ import annotations
 import concurrent.futures
 import json
 import re
-import threading
 
 import pandas as pd
 import pytest
@@ -14,40 +13,7 @@ from validation.cache import cache_key, code_version
 from validation.campaign import RunSpec, TierEntry, run_campaign, specs_from_entries
 from validation.cases import PackedBed, PlanePoiseuille, SphereArray
 from validation.study.tiers import tier_specs
-
-FAILING_RESOLUTION = 13.0
-
-
-class FakeBackend:
-    """A backend whose answer is known in closed form: K = 2 + 1 / resolution^2.
-
-    Counts its runs so that the tests can tell a cache hit from a rerun.
-    """
-
-    name = "fake"
-    cases = frozenset({SphereArray})
-
-    def __init__(self):
-        self.calls = 0
-        self._lock = threading.Lock()
-
-    def __getstate__(self):  # locks do not pickle; the process-pool test sends a copy
-        return {"calls": self.calls}
-
-    def __setstate__(self, state):
-        self.calls = state["calls"]
-        self._lock = threading.Lock()
-
-    def default_resolution(self, case):
-        return 8.0
-
-    def run(self, case, resolution):
-        with self._lock:
-            self.calls += 1
-        if resolution == FAILING_RESOLUTION:
-            raise RuntimeError("diverged at step 7")
-        return {"K": 2.0 + 1.0 / resolution**2, "superficial_velocity": case.superficial_velocity,
-                "iterations": int(resolution)}
+from validation.testing import FAILING_RESOLUTION, FakeBackend
 
 
 @pytest.fixture
