@@ -130,12 +130,13 @@ def test_csv_bed_length_must_be_a_multiple_of_the_spacing(tmp_path):
     path = tmp_path / "bed.csv"
     # one sphere on the axis of a 200 um tube, 130.3 um long (not a multiple of 200/16 um)
     Packing([[0.0, 0.0, 5e-5]], [2e-5], tube_diameter=2e-4, length=1.303e-4).to_csv(path)
-    case = PackedBed(diameter_ratio=5.0, sphere_centres_csv=str(path))
+    case = PackedBed(diameter_ratio=5.0, length_in_particle_diameters=1.303e-4 / 4e-5, sphere_centres_csv=str(path))
     with pytest.raises(ValueError, match="not a multiple"):
         bed_packing(case, 16)
     ok = tmp_path / "ok.csv"
     Packing([[0.0, 0.0, 5e-5]], [2e-5], tube_diameter=2e-4, length=13 * 2e-4 / 16).to_csv(ok)
-    geometry = bed_packing(PackedBed(diameter_ratio=5.0, sphere_centres_csv=str(ok)), 16)
+    geometry = bed_packing(PackedBed(diameter_ratio=5.0, length_in_particle_diameters=13 * 2e-4 / 16 / 4e-5,
+                                     sphere_centres_csv=str(ok)), 16)
     # the solver's tube axis is at x = y = D/2; the packing's at x = y = 0
     assert geometry.spheres[0] == pytest.approx([1e-4, 1e-4, 5e-5, 2e-5])
     assert geometry.length == pytest.approx(13 * geometry.spacing)

@@ -215,11 +215,13 @@ def test_the_real_adapters_import_their_own_solver_only():
 
 def test_an_edited_input_file_is_another_run(tmp_path):
     bed = tmp_path / "bed.csv"
-    bed.write_text("x,y,z,r\n0,0,0,1e-5\n")
-    case = PackedBed(diameter_ratio=5.2, sphere_centres_csv=str(bed))
+    header = "# tube_diameter_m = 1e-4\n# length_m = 1e-4\n"
+    bed.write_text(header + "x,y,z,r\n0,0,0,1e-5\n")
+    case = PackedBed(diameter_ratio=5.0, length_in_particle_diameters=5.0, sphere_centres_csv=str(bed),
+                     bed_diameter=1e-4)
     before = cache_key(case, "fem", 3, "v1")
     assert cache_key(case, "fem", 3, "v1") == before
-    bed.write_text("x,y,z,r\n0,0,1e-6,1e-5\n")
+    bed.write_text(header + "x,y,z,r\n0,0,1e-6,1e-5\n")
     assert cache_key(case, "fem", 3, "v1") != before
 
 

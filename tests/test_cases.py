@@ -121,6 +121,13 @@ def test_taylor_green_viscosity_follows_from_the_reynolds_number():
 def test_packed_bed_centres_file_must_exist(tmp_path):
     with pytest.raises(ValueError, match="sphere_centres_csv = .* is not a readable file"):
         PackedBed(sphere_centres_csv=str(tmp_path / "missing.csv"))
+    # the file is read when the case is made: a file without the tube's size is refused
     centres = tmp_path / "centres.csv"
     centres.write_text("x,y,z\n0,0,0\n")
-    assert PackedBed(sphere_centres_csv=str(centres)).sphere_centres_csv == str(centres)
+    with pytest.raises(ValueError, match="sphere_centres_csv = .* is not a valid bed: .*tube_diameter_m"):
+        PackedBed(sphere_centres_csv=str(centres))
+    from validation.beds.packing import Packing
+
+    Packing([[0.0, 0.0, 2e-5]], [2e-5], tube_diameter=2e-4, length=1e-4).to_csv(centres)
+    case = PackedBed(sphere_centres_csv=str(centres), diameter_ratio=5.0, length_in_particle_diameters=2.5)
+    assert case.sphere_centres_csv == str(centres)

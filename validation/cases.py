@@ -54,6 +54,13 @@ WATER_DENSITY = 1000.0  # kg m^-3
 SIMPLE_CUBIC_CLOSE_PACKING = math.pi / 6.0  # spheres touching in a cubic cell
 SQUARE_CLOSE_PACKING = math.pi / 4.0  # cylinders touching in a square cell
 
+# Bounds shared by several parameters. Each keeps a run inside continuum creeping flow
+# and keeps the products the solvers form (nu t / h^2, mu U / k, rho U L / mu, time-step
+# counts) well inside double precision: a value beyond them is a typo, not a flow.
+SMALLEST_LENGTH = 1e-7  # m
+LENGTH_NOTE = ("continuum flow with no slip: 100 nm is about the mean free path of air (68 nm), "
+               "and 1 m is far beyond a micro-packed bed")
+
 
 def param(
     default: Any,
@@ -113,16 +120,20 @@ class ParameterInfo:
         return "".join(parts)
 
     def check(self, value: Any) -> None:
-        """Raise ValueError naming the parameter when ``value`` is not allowed."""
+        """Raise ValueError naming the parameter when ``value`` is not allowed.
+
+        Numbers must be finite and within the range (an integer parameter also integral:
+        2.0 is allowed, 2.5 is not); booleans are not numbers here.
+        """
         if self.type in (float, int):
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise ValueError(
                     f"{self.name} must be a number, got {value!r} of type {type(value).__name__}"
                 )
-            if self.type is int and not float(value).is_integer():
-                raise ValueError(f"{self.name} must be an integer, got {value!r}")
             if not math.isfinite(value):
                 raise ValueError(f"{self.name} must be finite, got {value!r}")
+            if self.type is int and not float(value).is_integer():
+                raise ValueError(f"{self.name} must be an integer, got {value!r}")
             too_low = self.low is not None and (
                 value < self.low or (value == self.low and not self.low_inclusive)
             )
@@ -138,15 +149,28 @@ class ParameterInfo:
             raise ValueError(f"{self.name} must be a string, got {value!r}")
 
     def parse(self, text: str) -> Any:
-        """Convert the text of ``--param NAME=VALUE`` to this parameter's type and check it."""
+        """Convert the text of ``--param NAME=VALUE`` to this parameter's type and check it.
+
+        An integer parameter takes integer text ("3") or an integral number ("3.0",
+        "1e3"); "inf", "nan" and "2.5" are refused naming the parameter.
+        """
         try:
-            value = self.type(text) if self.type is not int else int(float(text))
-        except ValueError:
+            if self.type is int:
+                try:
+                    value: Any = int(text)
+                except ValueError:
+                    number = float(text)
+                    if not (math.isfinite(number) and number.is_integer()):
+                        raise ValueError(f"{self.name} must be an integer, got {text!r}") from None
+                    value = int(number)
+            else:
+                value = self.type(text)
+        except ValueError as error:
+            if str(error).startswith(self.name):
+                raise
             raise ValueError(
                 f"{self.name} must be a {self.type.__name__}, got {text!r}"
             ) from None
-        if self.type is int and float(text) != value:
-            raise ValueError(f"{self.name} must be an integer, got {text!r}")
         self.check(value)
         return value
 
@@ -197,8 +221,22 @@ class Case:
 
     def __post_init__(self) -> None:
         for info in parameter_info(type(self)):
-            info.check(getattr(self, info.name))
+            value = getattr(self, info.name)
+            info.check(value)
+            if info.type is int and not isinstance(value, int):
+                # an integral float (3.0) is the integer it names: store it as one, so that
+                # the record and the solvers see an int (frozen: hence object.__setattr__)
+                object.__setattr__(self, info.name, int(value))
         self._check()
+
+    @classmethod
+    def fixed_by_inputs(cls, values: dict[str, Any]) -> dict[str, Any]:
+        """Parameter values that the input files named in ``values`` fix (none by default).
+
+        :func:`case_from_params` takes them for the parameters the user did not give; a
+        given value that disagrees is refused by the case's own checks.
+        """
+        return {}
 
     def _check(self) -> None:
         """Checks that involve more than one parameter (none by default)."""
@@ -225,9 +263,11 @@ def _viscosity() -> Any:
     return param(
         WATER_VISCOSITY,
         unit="Pa s",
-        low=0.0,
-        high=None,
+        low=1e-6,
+        high=1e4,
+        low_inclusive=True,
         description="dynamic viscosity of the fluid (default: water, as in the seed paper)",
+        range_note="from below the least viscous gas (hydrogen, 8.9e-6 Pa s) to polymer melts (~1e4 Pa s)",
     )
 
 
@@ -235,9 +275,23 @@ def _density() -> Any:
     return param(
         WATER_DENSITY,
         unit="kg m^-3",
-        low=0.0,
-        high=None,
+        low=1e-2,
+        high=2.5e4,
+        low_inclusive=True,
         description="density of the fluid (default: water, as in the seed paper)",
+        range_note="from a gas at 1 % of atmospheric pressure to beyond the densest liquid (mercury, 1.35e4)",
+    )
+
+
+def _length(default: float, description: str) -> Any:
+    return param(default, unit="m", low=SMALLEST_LENGTH, high=1.0, low_inclusive=True,
+                 description=description, range_note=LENGTH_NOTE)
+
+
+def _pressure_gradient() -> Any:
+    return param(
+        1000.0, unit="Pa m^-1", low=0.0, high=1e10, description="magnitude of the driving pressure gradient -dp/dx",
+        range_note="1e10 Pa/m is 100 bar across 1 mm, beyond what micro-channels are driven with",
     )
 
 
@@ -253,14 +307,14 @@ class PlanePoiseuille(Case):
     time H^2/nu is 1 s with the defaults).
     """
 
-    channel_height: float = param(
-        1.0e-3, unit="m", low=0.0, high=1.0, description="distance H between the walls"
-    )
+    channel_height: float = _length(1.0e-3, "distance H between the walls")
     body_force: float = param(
-        2.0e-4, unit="m s^-2", low=0.0, high=None, description="body force per unit mass F along the channel"
+        2.0e-4, unit="m s^-2", low=0.0, high=1e4, description="body force per unit mass F along the channel",
+        range_note="1e4 m/s^2 is about 1000 g, as in centrifugal microfluidics",
     )
     time: float = param(
-        1.0, unit="s", low=0.0, high=None, description="time after start-up at which the flow is compared"
+        1.0, unit="s", low=0.0, high=1e6, description="time after start-up at which the flow is compared",
+        range_note="11.6 days: a start-up transient compared later than that is a steady flow (fem)",
     )
     viscosity: float = _viscosity()
     density: float = _density()
@@ -280,11 +334,9 @@ class RectangularDuct(Case):
     0.6 mm/s in water, Re about 0.1).
     """
 
-    width: float = param(200e-6, unit="m", low=0.0, high=1.0, description="width of the cross-section")
-    height: float = param(100e-6, unit="m", low=0.0, high=1.0, description="height of the cross-section")
-    pressure_gradient: float = param(
-        1000.0, unit="Pa m^-1", low=0.0, high=None, description="magnitude of the driving pressure gradient -dp/dx"
-    )
+    width: float = _length(200e-6, "width of the cross-section")
+    height: float = _length(100e-6, "height of the cross-section")
+    pressure_gradient: float = _pressure_gradient()
     viscosity: float = _viscosity()
     density: float = _density()
 
@@ -300,10 +352,8 @@ class Pipe(Case):
     Defaults: a 100 um capillary at G = 1000 Pa/m (u_max = 1.25 mm/s in water).
     """
 
-    diameter: float = param(100e-6, unit="m", low=0.0, high=1.0, description="inner diameter of the pipe")
-    pressure_gradient: float = param(
-        1000.0, unit="Pa m^-1", low=0.0, high=None, description="magnitude of the driving pressure gradient -dp/dx"
-    )
+    diameter: float = _length(100e-6, "inner diameter of the pipe")
+    pressure_gradient: float = _pressure_gradient()
     viscosity: float = _viscosity()
     density: float = _density()
 
@@ -322,17 +372,35 @@ class TaylorGreen(Case):
     viscosity is derived from ``re``: mu = rho U L / Re.
     """
 
-    box_length: float = param(1.0, unit="m", low=0.0, high=None, description="side L of the periodic square")
-    velocity_amplitude: float = param(1.0, unit="m s^-1", low=0.0, high=None, description="initial velocity amplitude U")
-    re: float = param(100.0, unit="1", low=0.0, high=1.0e4, description="Reynolds number U L / nu")
+    box_length: float = param(1.0, unit="m", low=SMALLEST_LENGTH, high=10.0, low_inclusive=True,
+                              description="side L of the periodic square",
+                              range_note="continuum flow down to 100 nm; 10 m is ten times PySPH's box")
+    velocity_amplitude: float = param(
+        1.0, unit="m s^-1", low=0.0, high=1e3, description="initial velocity amplitude U",
+        range_note="incompressible flow: below the speed of sound in water, 1480 m/s")
+    re: float = param(100.0, unit="1", low=0.0, high=1.0e4, description="Reynolds number U L / nu",
+                      range_note="laminar: the decaying vortex is studied up to Re ~ 1e4")
     end_time: float = param(
-        2.0, unit="s", low=0.0, high=None, description="time at which the decay is compared"
+        2.0, unit="s", low=0.0, high=1e6, description="time at which the decay is compared",
+        range_note="11.6 days; the decay itself must also stay representable (see TaylorGreen._check)",
     )
     density: float = _density()
 
     cli_name: ClassVar[str] = "taylor-green"
     quantities: ClassVar[tuple[str, ...]] = ("decay_rate", "velocity_error")
     dimension: ClassVar[int] = 2
+
+    #: Largest 8 pi^2 nu t / L^2: the kinetic energy decays as exp(-2 x that), and a
+    #: decay past exp(-700) underflows double precision (the decay rate is then log(0)).
+    MAX_DECAY_EXPONENT: ClassVar[float] = 300.0
+
+    def _check(self) -> None:
+        exponent = 8.0 * math.pi**2 * self.velocity_amplitude * self.end_time / (self.box_length * self.re)
+        if exponent > self.MAX_DECAY_EXPONENT:
+            raise ValueError(
+                f"end_time = {self.end_time!r} is too late for re = {self.re!r}: the vortex decays by "
+                f"exp(-{exponent:.3g}), beyond exp(-{self.MAX_DECAY_EXPONENT:g}) (double precision); "
+                f"allowed end_time <= {self.MAX_DECAY_EXPONENT * self.box_length * self.re / (8 * math.pi**2 * self.velocity_amplitude):.4g} s")
 
     @property
     def viscosity(self) -> float:
@@ -370,7 +438,7 @@ class SphereArray(Case):
         description="Reynolds number rho U d / mu on sphere diameter and superficial velocity",
         range_note="creeping to weakly inertial flow, beyond the seed's Fig. 3",
     )
-    cell_length: float = param(200e-6, unit="m", low=0.0, high=1.0, description="side L of the periodic cubic cell")
+    cell_length: float = _length(200e-6, "side L of the periodic cubic cell")
     viscosity: float = _viscosity()
     density: float = _density()
 
@@ -425,8 +493,9 @@ class CylinderArray(Case):
         low=0.0,
         high=10.0,
         description="Reynolds number rho U d / mu on cylinder diameter and superficial velocity",
+        range_note="creeping to weakly inertial flow, as for the sphere array",
     )
-    cell_length: float = param(200e-6, unit="m", low=0.0, high=1.0, description="side L of the periodic square cell")
+    cell_length: float = _length(200e-6, "side L of the periodic square cell")
     viscosity: float = _viscosity()
     density: float = _density()
 
@@ -453,9 +522,23 @@ class PackedBed(Case):
     along the flow axis, D/d_p in 5.2 ... 15.1. Quantities of interest: permeability
     k = mu U L / dP (Darcy, seed eq. 1), mean porosity, and the pressure gradient.
     ``packing_seed`` selects the random packing (``validation.beds.packing``);
-    ``sphere_centres_csv`` names a CSV of measured sphere centres (x, y, z in m, e.g.
-    from X-ray tomography) to use instead, empty for a generated packing.
+    ``sphere_centres_csv`` names a CSV of measured sphere centres (e.g. from X-ray
+    tomography) to use instead, empty for a generated packing.
+
+    The CSV format (:meth:`validation.beds.packing.Packing.to_csv` writes it): two
+    comment lines ``# tube_diameter_m = D`` and ``# length_m = L`` (m), then a header
+    ``x,y,z,r`` and one row per sphere (m), the tube axis at x = y = 0, periodic along z
+    with 0 <= z < L; spheres may neither overlap nor stick through the wall (1e-4 d_p
+    tolerance). The file fixes D (``bed_diameter``), D/d_p (``diameter_ratio``, d_p the
+    mean sphere diameter) and L/d_p (``length_in_particle_diameters``): a case whose
+    values differ from the file's (relative :data:`CSV_TOLERANCE`) is refused when it is
+    made, naming the parameter and both values; :func:`case_from_params` (the command
+    line) takes the file's values for those not given. ``packing_seed`` is then unused.
     """
+
+    #: Relative tolerance between a parameter and the value the CSV file fixes: the
+    #: file's values are computed (a mean diameter), a given value is typed in decimal.
+    CSV_TOLERANCE: ClassVar[float] = 1e-6
 
     diameter_ratio: float = param(
         10.4,
@@ -466,7 +549,7 @@ class PackedBed(Case):
         description="bed-to-particle diameter ratio D/d_p",
         range_note="D/d_p >= 2 so that a sphere fits across the tube; <= 50 keeps a cell tractable",
     )
-    bed_diameter: float = param(200e-6, unit="m", low=0.0, high=1.0, description="inner diameter D of the tube")
+    bed_diameter: float = _length(200e-6, "inner diameter D of the tube")
     length_in_particle_diameters: float = param(
         2.2,
         unit="1",
@@ -474,12 +557,16 @@ class PackedBed(Case):
         high=100.0,
         low_inclusive=True,
         description="length of the periodic slice in particle diameters",
+        range_note="at least one particle diameter; 100 d_p is far longer than the seed's 2.2 d_p cells",
     )
     superficial_velocity: float = param(
-        1.0e-3, unit="m s^-1", low=0.0, high=1.0, description="superficial velocity U (flow rate over tube cross-section)"
+        1.0e-3, unit="m s^-1", low=0.0, high=1.0,
+        description="superficial velocity U (flow rate over tube cross-section)",
+        range_note="1 m/s through a bed of 100 um particles is already Re_p ~ 100, past creeping flow",
     )
     packing_seed: int = param(
-        0, unit="1", low=0, high=2**31 - 1, low_inclusive=True, description="seed of the random packing"
+        0, unit="1", low=0, high=2**31 - 1, low_inclusive=True, description="seed of the random packing",
+        range_note="a 32-bit seed, as the packing generator takes",
     )
     sphere_centres_csv: str = param(
         "", unit="", description="CSV of measured sphere centres (m); empty: generate a packing"
@@ -499,10 +586,40 @@ class PackedBed(Case):
     def input_files(self) -> dict[str, str]:
         return {"sphere_centres_csv": self.sphere_centres_csv} if self.sphere_centres_csv else {}
 
+    @classmethod
+    def fixed_by_inputs(cls, values: dict[str, Any]) -> dict[str, Any]:
+        """``bed_diameter``, ``diameter_ratio`` and ``length_in_particle_diameters`` of the CSV bed, if one is named."""
+        path = values.get("sphere_centres_csv")
+        return _csv_bed_values(path) if isinstance(path, str) and path else {}
+
     def _check(self) -> None:
-        # Caught when the case is made, not deep inside a run on some worker.
-        if self.sphere_centres_csv and not os.path.isfile(self.sphere_centres_csv):
-            raise ValueError(f"sphere_centres_csv = {self.sphere_centres_csv!r} is not a readable file")
+        # Caught when the case is made, not deep inside a run on some worker: the file is
+        # read and validated here, and what it fixes must be what the case says.
+        if not self.sphere_centres_csv:
+            return
+        for name, in_file in _csv_bed_values(self.sphere_centres_csv).items():
+            given = getattr(self, name)
+            if not math.isclose(given, in_file, rel_tol=self.CSV_TOLERANCE):
+                raise ValueError(
+                    f"{name} = {given!r} disagrees with the sphere_centres_csv file {self.sphere_centres_csv!r}, "
+                    f"whose value is {in_file:.10g}; give {name}={in_file!r} or leave it out on the command line")
+
+
+def _csv_bed_values(path: str) -> dict[str, float]:
+    """What a CSV bed fixes, read and validated; ValueError naming sphere_centres_csv otherwise."""
+    if not os.path.isfile(path):
+        raise ValueError(f"sphere_centres_csv = {path!r} is not a readable file")
+    # lazily: the packing module pulls numba, scipy and pandas, which a case needs only here
+    from validation.beds.packing import packing_from_csv
+
+    try:
+        packing = packing_from_csv(path)
+    except Exception as error:  # any failure to read the file is the file's: one line naming it
+        text = " ".join(str(error).split())
+        raise ValueError(f"sphere_centres_csv = {path!r} is not a valid bed: {text}") from None
+    dp = packing.mean_particle_diameter
+    return {"bed_diameter": packing.tube_diameter, "diameter_ratio": packing.tube_diameter / dp,
+            "length_in_particle_diameters": packing.length / dp}
 
 
 CASES: dict[str, type[Case]] = {
@@ -550,4 +667,4 @@ def case_from_params(name: str, params: dict[str, Any] | None = None) -> Case:
                 f"unknown parameter {key!r} for case {name!r}; known: {', '.join(infos)}"
             )
         values[key] = infos[key].parse(value) if isinstance(value, str) and infos[key].type is not str else value
-    return cls(**values)
+    return cls(**{**cls.fixed_by_inputs(values), **values})
