@@ -474,6 +474,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--scheduler", default=None, metavar="ADDRESS", help="dask.distributed scheduler address")
     parser.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
     args = parser.parse_args(argv)
+    # Before the campaign, not after it: an output folder that cannot be written, a bad
+    # worker count or scheduler address is one line and exit status 2 (validation.preflight).
+    from validation.preflight import scheduler_address, worker_count, writable_directory
+
+    try:
+        worker_count(args.workers)
+        scheduler_address(args.scheduler)
+        writable_directory(args.out, "--out")
+        writable_directory(args.cache if args.cache is not None else default_cache_dir(), "--cache")
+    except ValueError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
     command = shlex.join(["python", "-m", "reports.build", *(sys.argv[1:] if argv is None else argv)])
     paths = build_report(args.tier, args.out, args.cache, args.scheduler, args.workers, command=command)
     for kind, path in paths.items():

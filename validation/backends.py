@@ -22,7 +22,9 @@ __all__ = [
     "BACKENDS",
     "Backend",
     "builtin_backends",
+    "check_run",
     "get_backend",
+    "resolution_range",
     "supports",
     "unavailable_reason",
 ]
@@ -53,6 +55,24 @@ def supports(backend: Backend, case: Case | type[Case]) -> bool:
     """Whether ``backend`` declares that it can run ``case`` (an instance or a class)."""
     case_class = case if isinstance(case, type) else type(case)
     return case_class in backend.cases
+
+
+def check_run(backend: Backend, case: Case, resolution: float) -> float | None:
+    """Refuse, before anything is allocated, a run ``backend`` cannot make; return its memory estimate.
+
+    Calls the backend's optional ``check(case, resolution)``, which raises ValueError
+    naming the parameter at fault (the resolution, a parameter the backend cannot run,
+    a run too large for this machine) and returns the estimated peak memory in bytes.
+    None for a backend without ``check`` (nothing is known before it runs).
+    """
+    check = getattr(backend, "check", None)
+    return check(case, resolution) if callable(check) else None
+
+
+def resolution_range(backend: Backend, case: Case) -> tuple[float, float] | None:
+    """(coarsest, finest) resolution ``backend`` takes for ``case`` here, or None if it does not say."""
+    known = getattr(backend, "resolution_range", None)
+    return known(case) if callable(known) else None
 
 
 def unavailable_reason(backend: Backend) -> str | None:

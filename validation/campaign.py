@@ -13,6 +13,10 @@ row), ``status`` (``ok``, ``error`` or ``unsupported``), ``error``, ``cache_key`
 Each successful run is stored in the cache (:mod:`validation.cache`) as soon as it
 finishes, so an interrupted campaign resumes where it stopped and a rerun reads every
 result back at once. Failed runs are not cached: they are retried on the next campaign.
+The cache folder is probed before the first run (ValueError if it cannot be written);
+a write that fails later all the same (a full disk) keeps its row, with the reason in
+``cache_error``, and is reported once on stderr. Local worker processes end themselves
+when the campaign's process is gone (:func:`_die_with_parent`), even if it was killed.
 :class:`TierEntry` and :func:`specs_from_entries` describe a campaign as blocks of
 cases x backends x resolutions; the study's tiers are in :mod:`validation.study.tiers`.
 """
@@ -23,6 +27,8 @@ import concurrent.futures
 import contextlib
 import dataclasses
 import os
+import sys
+import threading
 import time
 import traceback
 from collections.abc import Iterable, Iterator, Mapping, Sequence
@@ -34,10 +40,12 @@ import pandas as pd
 from validation.backends import BACKENDS, Backend, supports
 from validation.cache import cache_key, code_version, default_cache_dir, git_commit, read_result, run_identity, write_result
 from validation.cases import Case, case_name
+from validation.preflight import writable_directory
 
 __all__ = [
     "RunSpec",
     "TierEntry",
+    "cached_run",
     "campaign_executor",
     "run_campaign",
     "specs_from_entries",
@@ -137,6 +145,8 @@ def run_campaign(
             pending.append((index, backend, spec.case, resolution, key))
 
     if pending:
+        writable_directory(cache, "cache directory")  # before the first run, not after the last
+        store = _Store(cache)
         with contextlib.ExitStack() as stack:
             if executor is None:
                 executor = stack.enter_context(
@@ -154,9 +164,56 @@ def run_campaign(
                     result = {"status": "error", "error": f"executor: {type(error).__name__}: {error}"}
                 if result["status"] == "ok":
                     result["git_commit"] = commit  # provenance of the cached result, not part of its key
-                    write_result(cache / f"{key}.json", identities[key], result)
+                    store.write(key, identities[key], result)
                 rows[index] = _row(case, name, resolution, version_of(name), commit, key, result, cached=False)
     return pd.DataFrame(rows)
+
+
+class _Store:
+    """Writes results to the cache; a failed write is kept on the row, reported once on stderr."""
+
+    def __init__(self, cache: Path) -> None:
+        self.cache = cache
+        self.warned = False
+
+    def write(self, key: str, identity: Mapping[str, Any], result: dict[str, Any]) -> bool:
+        """Store ``result``; on OSError set ``result["cache_error"]`` (the result is kept) and return False."""
+        try:
+            write_result(self.cache / f"{key}.json", identity, result)
+        except OSError as error:
+            result["cache_error"] = f"{type(error).__name__}: {error.strerror or error}"
+            if not self.warned:
+                print(f"warning: cannot write to the cache {str(self.cache)!r}: {result['cache_error']}; "
+                      "results are kept in the table but not cached", file=sys.stderr)
+                self.warned = True
+            return False
+        return True
+
+
+def cached_run(backend: Backend, case: Case, resolution: float, cache_dir: str | os.PathLike[str] | None = None,
+               use_cache: bool = True, version: str | None = None) -> tuple[dict[str, Any], bool]:
+    """One run in this process, through the cache: ``(result, cached)``.
+
+    The result is what :func:`run_campaign` puts in a row (``status`` ``ok`` or
+    ``error``, ``error``, the quantities, ``git_commit``, maybe ``cache_error``); a
+    cached result is read back as in a campaign, a new successful one stored.
+    ``use_cache`` False neither reads nor writes. ``version``: default
+    :func:`validation.cache.code_version` of ``backend``.
+    """
+    cache = Path(cache_dir) if cache_dir is not None else default_cache_dir()
+    version = code_version(backend) if version is None else version
+    identity = run_identity(case, backend.name, resolution, version)
+    key = cache_key(case, backend.name, resolution, version)
+    if use_cache:
+        cached = read_result(cache / f"{key}.json", identity)
+        if cached is not None:
+            return cached, True
+    result = _execute(backend, case, resolution)
+    if result["status"] == "ok":
+        result["git_commit"] = git_commit()
+        if use_cache:
+            _Store(cache).write(key, identity, result)
+    return result, False
 
 
 def _progress(iterable: Iterator[Any], total: int, enabled: bool) -> Iterable[Any]:
@@ -177,7 +234,34 @@ def _process_pool(max_workers: int | None) -> concurrent.futures.ProcessPoolExec
     import multiprocessing
 
     return concurrent.futures.ProcessPoolExecutor(max_workers=max_workers,
-                                                  mp_context=multiprocessing.get_context("spawn"))
+                                                  mp_context=multiprocessing.get_context("spawn"),
+                                                  initializer=_die_with_parent, initargs=(os.getpid(),))
+
+
+#: Seconds between a worker's looks at its parent: about how long it outlives a killed campaign.
+PARENT_POLL_S = 0.5
+
+
+def _die_with_parent(parent: int) -> None:
+    """Worker initializer: end this worker once the process ``parent`` that started it is gone.
+
+    A campaign killed with SIGKILL cannot shut its pool down: its workers (each with the
+    solvers loaded, ~265 MB) and, through their pipes, multiprocessing's resource tracker
+    would run on. A daemon thread looks at the parent pid every PARENT_POLL_S seconds
+    and exits the process when it has changed (the orphan was re-parented). Not Linux's
+    PR_SET_PDEATHSIG: it fires when the parent *thread* that started the worker ends,
+    which for a pool created in a short-lived thread is long before the campaign ends.
+    A worker inside a compiled loop that holds the GIL notices when the loop returns.
+    """
+    if os.getppid() != parent:  # the parent died while this worker was starting
+        os._exit(1)
+    threading.Thread(target=_watch_parent, args=(parent,), name="die-with-parent", daemon=True).start()
+
+
+def _watch_parent(parent: int) -> None:
+    while os.getppid() == parent:
+        time.sleep(PARENT_POLL_S)
+    os._exit(1)  # not sys.exit: no clean-up that could wait on the dead parent
 
 
 @contextlib.contextmanager
