@@ -10,12 +10,13 @@ from typing import Any
 import numpy as np
 
 from validation.adapters.availability import missing_modules
+from validation.adapters.resources import check_memory, largest_fitting_resolution
 from validation.beds.correlations import bed_correlations
 from validation.beds.geometry import SEED_PACKING_RESOLUTION, bed_packing
 from validation.beds.packing import packing_from_csv
 from validation.cases import Case, CylinderArray, PackedBed, Pipe, PlanePoiseuille, RectangularDuct, SphereArray
 
-__all__ = ["FEMBackend", "RUNNERS", "fem_bed_packing", "fem_packed_bed"]
+__all__ = ["FEMBackend", "RUNNERS", "estimate_memory_bytes", "fem_bed_packing", "fem_packed_bed", "mesh_cells"]
 
 
 # Start-up Poiseuille: the slowest mode decays as exp(-pi^2 nu t / H^2) from 32/pi^3 of
@@ -90,13 +91,18 @@ def _channel_record(result: Any) -> dict[str, Any]:
     }
 
 
-def _fem_plane_poiseuille(fem: Any, case: PlanePoiseuille, mesh_size: float) -> dict[str, Any]:
+def _check_steady(case: PlanePoiseuille) -> None:
+    """Refuse a start-up whose transient has not decayed below STEADY_TRANSIENT_TOLERANCE (naming ``time``)."""
     transient = 32.0 / math.pi**3 * math.exp(-math.pi**2 * case.kinematic_viscosity * case.time
                                              / case.channel_height**2)
     if transient > STEADY_TRANSIENT_TOLERANCE:
         raise ValueError(
-            f"the fem backend solves steady flow; at time = {case.time:g} s the start-up transient is "
-            f"{transient:.2g} of the steady velocity (> {STEADY_TRANSIENT_TOLERANCE:g}): use a later time")
+            f"time = {case.time:g} s is too early for the fem backend, which solves steady flow: the start-up "
+            f"transient is {transient:.2g} of the steady velocity (> {STEADY_TRANSIENT_TOLERANCE:g}): use a later time")
+
+
+def _fem_plane_poiseuille(fem: Any, case: PlanePoiseuille, mesh_size: float) -> dict[str, Any]:
+    _check_steady(case)
     result = fem.solve_plane_channel(case.channel_height, mesh_size, viscosity=case.viscosity,
                                      body_force_density=case.density * case.body_force)
     # Positions from the lower wall, as reference_profile expects.
@@ -222,6 +228,52 @@ RUNNERS: dict[type, tuple[Callable[[Any, Any, float], dict[str, Any]], float]] =
 }
 
 
+# --- what a run needs, known before it starts ------------------------------------------
+
+#: Elements per mesh cell (a square or cube of side h, the mesh size) of gmsh's
+#: unstructured meshes, and peak memory per element (assembly, the P2/P1 saddle-point
+#: matrix, pyamg's hierarchy, gmsh), measured here (peak RSS, ``resource.getrusage``):
+#: SEE_BELOW. The bed's near-contact refinement puts more elements in each cell: its
+#: constant is from the bed at D/dp = 5.2, 5 per d_p (78k elements, 3.4 GB).
+FEM_ELEMENTS_PER_CELL = {2: 2.5, 3: 8.0}
+FEM_BED_ELEMENTS_PER_CELL = 13.0
+FEM_BYTES_PER_ELEMENT = {2: 3e3, 3: 45e3}
+#: The interpreter with numpy, scipy, scikit-fem, pyamg and gmsh loaded.
+FEM_BASE_BYTES = 0.5e9
+
+
+def mesh_cells(case: Case, resolution: float) -> float:
+    """Volume (area in 2D) of the meshed domain in cells of the mesh size, h^dim.
+
+    mesh_size = length scale / resolution (:class:`FEMBackend`); the domains are those of
+    ``reference.cases``: a periodic length of one length scale for the plane channel
+    (H), the duct (min(a, b)) and the pipe (R); the bed's tube over its CSV or case length.
+    """
+    r = float(resolution)
+    if isinstance(case, PlanePoiseuille):
+        return r**2
+    if isinstance(case, CylinderArray):
+        return r**2 * (1.0 - case.solid_fraction)
+    if isinstance(case, SphereArray):
+        return r**3 * (1.0 - case.solid_fraction)
+    if isinstance(case, RectangularDuct):
+        scale = 0.5 * min(case.width, case.height)
+        return r**3 * case.width * case.height / scale**2
+    if isinstance(case, Pipe):
+        return r**3 * math.pi
+    if isinstance(case, PackedBed):
+        return r**3 * 0.25 * math.pi * case.diameter_ratio**2 * case.length_in_particle_diameters
+    raise ValueError(f"the fem backend does not run case {case.cli_name!r}")
+
+
+def estimate_memory_bytes(case: Case, resolution: float) -> float:
+    """Estimated peak memory [bytes] of the FEM run of ``case`` at ``resolution``:
+    FEM_BASE_BYTES + elements (:func:`mesh_cells` x elements per cell) x bytes per element."""
+    dim = case.dimension
+    per_cell = FEM_BED_ELEMENTS_PER_CELL if isinstance(case, PackedBed) else FEM_ELEMENTS_PER_CELL[dim]
+    return FEM_BASE_BYTES + mesh_cells(case, resolution) * per_cell * FEM_BYTES_PER_ELEMENT[dim]
+
+
 class FEMBackend:
     """Adapter of the scikit-fem Taylor-Hood Stokes solver of ``reference`` (``reference.solve_*``).
 
@@ -249,11 +301,29 @@ class FEMBackend:
     def unavailable_reason(self) -> str | None:
         return missing_modules("reference")
 
-    def run(self, case: Case, resolution: float) -> dict[str, Any]:
+    def resolution_range(self, case: Case) -> tuple[float, float]:
+        """(coarsest, finest) resolution for ``case``: 1 (one element across), and the
+        largest whose memory estimate fits this machine."""
+        return 1, largest_fitting_resolution(lambda r: estimate_memory_bytes(case, r), 1)
+
+    def check(self, case: Case, resolution: float) -> float:
+        """Refuse what this backend cannot run (ValueError naming the parameter); return the memory estimate.
+
+        A finite resolution >= 1 (mesh size at most the length scale), a steady
+        plane-Poiseuille case, and a memory estimate (:func:`estimate_memory_bytes`) that fits.
+        """
         if type(case) not in RUNNERS:
             raise ValueError(f"the fem backend does not run case {case.cli_name!r}")
-        if not resolution >= 1:
-            raise ValueError(f"resolution must be >= 1 (mesh size <= the length scale), got {resolution!r}")
+        if not (isinstance(resolution, (int, float)) and math.isfinite(resolution) and resolution >= 1):
+            raise ValueError(f"resolution = {resolution!r} is out of range: allowed resolution >= 1 "
+                             "(mesh size at most the length scale)")
+        if isinstance(case, PlanePoiseuille):
+            _check_steady(case)
+        return check_memory(estimate_memory_bytes(case, resolution),
+                            f"fem {case.cli_name} at resolution {resolution:g}")
+
+    def run(self, case: Case, resolution: float) -> dict[str, Any]:
+        self.check(case, resolution)
         import reference as fem  # lazily: see the module docstring
 
         start = time.perf_counter()

@@ -20,8 +20,9 @@ from typing import Any
 import numpy as np
 
 from validation.adapters.availability import missing_modules
-from validation.adapters.sph_bed import STEADY_TOLERANCE, run_packed_bed
-from validation.beds.geometry import SEED_PACKING_RESOLUTION
+from validation.adapters.resources import check_memory, check_steps, largest_fitting_resolution
+from validation.adapters.sph_bed import BED_SPH_PARAMETERS, STEADY_TOLERANCE, run_packed_bed
+from validation.beds.geometry import SEED_PACKING_RESOLUTION, check_csv_slice, minimum_periodic_cells
 from validation.cases import Case, CylinderArray, PackedBed, Pipe, PlanePoiseuille, SphereArray, TaylorGreen
 
 
@@ -228,6 +229,108 @@ RUNNERS: dict[type, tuple[Callable[[Any, float], dict[str, Any]], float]] = {
 }
 
 
+# --- what a run needs, known before it starts ------------------------------------------
+
+#: Cases whose box is periodic along every axis at the resolution's own length (one
+#: cell): the neighbour search needs the period to exceed twice its cut-off.
+_PERIODIC_CELLS = (SphereArray, CylinderArray, TaylorGreen)
+
+#: The fewest particles across that any SPH setup takes (``sph.setups``).
+MIN_RESOLUTION = 4
+
+#: Spacings along the periodic axis of the channel and pipe setups (``sph.setups``,
+#: ``run_pipe``): their period is set in spacings, not by the case.
+_CHANNEL_PERIOD_CELLS = 12
+_PIPE_PERIOD_CELLS = 11
+
+#: Peak memory of a run = SPH_BASE_BYTES + lattice points x (SPH_BYTES_PER_POINT +
+#: SPH_BYTES_PER_NEIGHBOUR x neighbours per point). The base is the interpreter with
+#: numpy, scipy and numba's compiled kernels; per point, the neighbour lists and the
+#: pair quantities dominate. Measured here (peak RSS, ``resource.getrusage``) on the
+#: sphere cell (h = 1.5 spacings, ~380 neighbours) at 12 and 24 across: SEE_BELOW.
+SPH_BASE_BYTES = 0.5e9
+SPH_BYTES_PER_POINT = 200.0
+SPH_BYTES_PER_NEIGHBOUR = 12.0
+
+
+def _h_over_spacing(case: Case) -> float:
+    from sph.parameters import SPHParameters  # lazily, as every sph import here
+
+    return BED_SPH_PARAMETERS["h_over_spacing"] if isinstance(case, PackedBed) else SPHParameters.h_over_spacing
+
+
+def _cutoff_over_spacing(case: Case) -> float:
+    """Neighbour cut-off (kernel support 3 h plus the Verlet skin) over the spacing at the start of a run."""
+    from sph.parameters import SPHParameters
+
+    return (3.0 + SPHParameters.skin_over_h) * _h_over_spacing(case)
+
+
+def minimum_resolution(case: Case) -> int:
+    """Fewest particles across that the SPH backend runs ``case`` at, with the reason.
+
+    One periodic cell (sphere and cylinder arrays, Taylor-Green) must be longer than
+    twice the neighbour cut-off (minimum image): n > 2 (3 + skin) h / L0, i.e. 10 at
+    h = 1.5 L0. Channels, pipes and beds set their periodic length in spacings
+    themselves, and take :data:`MIN_RESOLUTION`.
+    """
+    if isinstance(case, _PERIODIC_CELLS):
+        return max(MIN_RESOLUTION, math.floor(2.0 * _cutoff_over_spacing(case)) + 1)
+    return MIN_RESOLUTION
+
+
+def lattice_points(case: Case, n: int) -> float:
+    """Lattice points of the SPH box at ``n`` particles across: fluid, wall and solid alike.
+
+    Solid-wall bands (mirror or dummy particles) add one kernel support on each side of
+    a walled axis. An upper bound: particles inside the solids are counted.
+    """
+    band = 2 * math.ceil(_cutoff_over_spacing(case))
+    if isinstance(case, (SphereArray,)):
+        return float(n) ** 3
+    if isinstance(case, (CylinderArray, TaylorGreen)):
+        return float(n) ** 2
+    if isinstance(case, PlanePoiseuille):
+        return float(max(_CHANNEL_PERIOD_CELLS, band + 1)) * (n + band)
+    if isinstance(case, Pipe):
+        return float(n + band) ** 2 * _PIPE_PERIOD_CELLS
+    if isinstance(case, PackedBed):
+        # bed_packing: the slice is L / spacing cells, at least minimum_periodic_cells
+        cells = max(n * case.length_in_particle_diameters / case.diameter_ratio, minimum_periodic_cells())
+        return float(n + band) ** 2 * cells
+    raise ValueError(f"the sph backend does not run case {case.cli_name!r}")
+
+
+def estimate_steps(case: Case, resolution: float) -> float | None:
+    """Fewest time steps the SPH run of a time-dependent case takes: end time / the viscous limit.
+
+    The plane-Poiseuille start-up and Taylor-Green run to the case's own time, with a
+    step of at most 0.125 h^2 / nu (``sph.parameters.time_step_limits``), so the count
+    grows as the resolution squared times the time; the steady cases stop on their own
+    time scale and are bounded by their memory. None for those.
+    """
+    if isinstance(case, PlanePoiseuille):
+        length, end_time = case.channel_height, case.time
+    elif isinstance(case, TaylorGreen):
+        length, end_time = case.box_length, case.end_time
+    else:
+        return None
+    h = _h_over_spacing(case) * length / float(resolution)
+    return end_time / (0.125 * h * h / case.kinematic_viscosity)
+
+
+def estimate_memory_bytes(case: Case, resolution: float) -> float:
+    """Estimated peak memory [bytes] of the SPH run of ``case`` at ``resolution``.
+
+    See :data:`SPH_BASE_BYTES`; neighbours per point: the volume (area in 2D) of the
+    cut-off sphere in spacings.
+    """
+    n = int(resolution)
+    cutoff = _cutoff_over_spacing(case)
+    neighbours = math.pi * cutoff**2 if case.dimension == 2 else 4.0 / 3.0 * math.pi * cutoff**3
+    return SPH_BASE_BYTES + lattice_points(case, n) * (SPH_BYTES_PER_POINT + SPH_BYTES_PER_NEIGHBOUR * neighbours)
+
+
 class SPHBackend:
     """Adapter of the ISPH solver of ``sph/``.
 
@@ -246,9 +349,40 @@ class SPHBackend:
     def unavailable_reason(self) -> str | None:
         return missing_modules("sph", "sph.setups")
 
-    def run(self, case: Case, resolution: float) -> dict[str, Any]:
+    def resolution_range(self, case: Case) -> tuple[float, float]:
+        """(fewest, most) particles across for ``case``: :func:`minimum_resolution`, and the
+        largest resolution whose memory estimate fits this machine and whose step count
+        (:func:`estimate_steps`) is allowed."""
+        low = minimum_resolution(case)
+        return low, largest_fitting_resolution(lambda n: estimate_memory_bytes(case, n), low,
+                                               lambda n: estimate_steps(case, n))
+
+    def check(self, case: Case, resolution: float) -> float:
+        """Refuse what this backend cannot run (ValueError naming ``resolution``); return the memory estimate.
+
+        The resolution is a particle count: a non-integral one is refused rather than
+        rounded (the record would show 8.4 for the run at 8, and 8.4 and 8 would be two
+        cache entries of one run). Then :func:`minimum_resolution`, a CSV bed's slice
+        (a whole number of spacings) and the memory (:func:`estimate_memory_bytes`).
+        """
         if type(case) not in RUNNERS:
             raise ValueError(f"the sph backend does not run case {case.cli_name!r}")
-        if not resolution >= 4:
-            raise ValueError(f"resolution must be >= 4 particles across, got {resolution!r}")
+        if not (isinstance(resolution, (int, float)) and math.isfinite(resolution)
+                and float(resolution).is_integer()):
+            raise ValueError(f"resolution = {resolution!r}: the sph resolution is a number of particles across, "
+                             "an integer")
+        low = minimum_resolution(case)
+        if resolution < low:
+            raise ValueError(f"resolution = {resolution:g} is too coarse for {case.cli_name} on sph: allowed "
+                             f"resolution >= {low} particles across")
+        if isinstance(case, PackedBed) and case.sphere_centres_csv:
+            check_csv_slice(case.length_in_particle_diameters * case.particle_diameter,
+                            case.bed_diameter / resolution)
+        what = f"sph {case.cli_name} at resolution {resolution:g}"
+        check_steps(estimate_steps(case, resolution), what)
+        return check_memory(estimate_memory_bytes(case, resolution), what)
+
+    def run(self, case: Case, resolution: float) -> dict[str, Any]:
+        self.check(case, resolution)
         return RUNNERS[type(case)][0](case, resolution)
+

@@ -17,7 +17,7 @@ import numpy as np
 from validation.beds.packing import packing_from_csv, random_packing
 from validation.cases import PackedBed
 
-__all__ = ["BedGeometry", "SEED_PACKING_RESOLUTION", "bed_packing", "minimum_periodic_cells"]
+__all__ = ["BedGeometry", "SEED_PACKING_RESOLUTION", "bed_packing", "check_csv_slice", "minimum_periodic_cells"]
 
 #: Particles across the bed diameter of the seed's beds: L0 = 6.25 um in D = 200 um
 #: (Navvab Kashani et al., Table 2). The SPH backend's default for a bed, and the lattice
@@ -37,6 +37,21 @@ def minimum_periodic_cells(h_over_spacing: float = 1.5) -> int:
     13
     """
     return int(math.ceil(2 * (3.0 + 1.0) * h_over_spacing + 1))
+
+
+def check_csv_slice(length: float, spacing: float) -> None:
+    """Raise ValueError unless a CSV bed of period ``length`` fits a lattice of ``spacing`` [m].
+
+    Its length is its own (the spheres were measured in it), so it must be a whole number
+    of spacings, at least :func:`minimum_periodic_cells`; both name the resolution.
+    """
+    cells = length / spacing
+    if abs(cells - round(cells)) > 1e-6 * cells:
+        raise ValueError(f"resolution: the CSV bed length {length:g} m is not a multiple of the particle "
+                         f"spacing D / resolution = {spacing:g} m; choose a resolution that divides it")
+    if round(cells) < minimum_periodic_cells():
+        raise ValueError(f"resolution: the CSV bed length {length:g} m is under {minimum_periodic_cells()} "
+                         f"particle spacings ({spacing:g} m); use a finer resolution")
 
 
 @dataclass(frozen=True)
@@ -71,13 +86,7 @@ def bed_packing(case: PackedBed, n_across: int) -> BedGeometry:
         if not math.isclose(packing.tube_diameter, diameter, rel_tol=1e-9):
             raise ValueError(f"sphere_centres_csv tube diameter {packing.tube_diameter:g} m differs from "
                              f"bed_diameter = {diameter:g} m")
-        cells = packing.length / spacing
-        if abs(cells - round(cells)) > 1e-6 * cells:
-            raise ValueError(f"the CSV bed length {packing.length:g} m is not a multiple of the particle "
-                             f"spacing D / resolution = {spacing:g} m; choose a resolution that divides it")
-        if round(cells) < minimum_periodic_cells():
-            raise ValueError(f"the CSV bed length {packing.length:g} m is under {minimum_periodic_cells()} "
-                             f"particle spacings ({spacing:g} m); use a finer resolution")
+        check_csv_slice(packing.length, spacing)
         length = packing.length
         note = f"CSV bed, length {length / packing.mean_particle_diameter:.3g} dp"
     else:
