@@ -1,22 +1,28 @@
 """Command line of the harness: ``python -m validation list|run|campaign``.
 
 ``list`` prints every case with its parameters (unit, allowed range, default) and the
-backends that declare it. ``run CASE --backend B [--param NAME=VALUE ...]
-[--resolution N] [--json]`` runs one case and prints its quantities of interest, with
-the reference values of the same case beside them. ``campaign --tier quick|paper``
-runs a tier through the cache (``--scheduler ADDRESS`` sends it to a dask cluster)
-and writes the tidy table as CSV.
+backends that declare it, with the resolutions each takes here. ``run CASE --backend B
+[--param NAME=VALUE ...] [--resolution N] [--json] [--cache DIR] [--no-cache]`` runs one
+case through the cache and prints its quantities of interest, with the reference
+values of the same case beside them (what the solvers print goes to stderr, so that
+stdout is the record alone). ``campaign --tier quick|paper`` runs a tier through the
+cache (``--scheduler ADDRESS`` sends it to a dask cluster) and writes the tidy table as
+CSV.
 
-A usage error (unknown case, backend or parameter; a value out of range; a backend
-that does not declare the case) prints one line on stderr and exits with status 2; a
-run that fails prints one line and exits with status 1.
+A usage error (unknown case, backend or parameter; a parameter given twice; a value
+out of range; a backend that does not declare the case or refuses its resolution or
+its size; an output, cache, worker count or scheduler address that cannot be used)
+prints one line on stderr and exits with status 2, before anything runs; a run that
+fails prints one line and exits with status 1.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
+import os
 import sys
 from collections.abc import Sequence
 from typing import Any
@@ -48,6 +54,8 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--resolution", type=float, default=None,
                      help="backend resolution (default: the backend's own)")
     run.add_argument("--json", action="store_true", help="print one JSON record")
+    run.add_argument("--cache", default=None, help="cache directory (default $MPBED_CACHE_DIR or ./cache)")
+    run.add_argument("--no-cache", action="store_true", help="neither read nor write the cache")
 
     campaign = commands.add_parser("campaign", help="run a tier of the campaign through the cache")
     campaign.add_argument("--tier", default="quick", help="quick or paper")
@@ -63,9 +71,12 @@ def _parse_params(items: Sequence[str]) -> dict[str, str]:
     params: dict[str, str] = {}
     for item in items:
         name, sep, value = item.partition("=")
-        if not sep or not name.strip():
+        name = name.strip()
+        if not sep or not name:
             raise UsageError(f"--param expects NAME=VALUE, got {item!r}")
-        params[name.strip()] = value.strip()
+        if name in params:  # which one was meant is not ours to guess
+            raise UsageError(f"--param {name} given twice ({params[name]!r} and {value.strip()!r}); give it once")
+        params[name] = value.strip()
     return params
 
 
@@ -81,13 +92,14 @@ def _json_safe(value: Any) -> Any:
 
 
 def _list() -> int:
-    from validation.backends import BACKENDS, supports
+    from validation.backends import BACKENDS, resolution_range, supports
     from validation.cases import CASES, parameter_info
 
     for name, cls in CASES.items():
         backends = [b for b, backend in BACKENDS.items() if supports(backend, cls)]
         print(f"{name}  ({cls.__name__}; backends: {', '.join(backends) or 'none yet'})")
         print(f"    quantities: {', '.join(cls.quantities)}")
+        print(f"    resolution: {_resolution_text(cls, backends)}")
         for info in parameter_info(cls):
             default = repr(info.default) if info.type is str else f"{info.default:.6g}"
             unit = f"[{info.unit or '-'}]"
@@ -96,8 +108,22 @@ def _list() -> int:
     return 0
 
 
+def _resolution_text(cls: type, names: Sequence[str]) -> str:
+    """Each backend's resolution range and default for the default case of ``cls``, e.g. ``sph 10 <= resolution <= 212 (default 32)``."""
+    from validation.backends import BACKENDS, resolution_range
+
+    case = cls()
+    parts = []
+    for name in names:
+        backend = BACKENDS[name]
+        known = resolution_range(backend, case)
+        span = "" if known is None else f"{known[0]:g} <= resolution <= {known[1]:g} "
+        parts.append(f"{name} {span}(default {backend.default_resolution(case):g})")
+    return "; ".join(parts) or "-"
+
+
 def _run(args: argparse.Namespace) -> int:
-    from validation.backends import get_backend, supports, unavailable_reason
+    from validation.backends import check_run, get_backend, supports, unavailable_reason
     from validation.cases import case_from_params
 
     try:
@@ -113,20 +139,56 @@ def _run(args: argparse.Namespace) -> int:
     if reason:
         print(f"error: backend {backend.name!r} is not available: {reason}", file=sys.stderr)
         return 1
-    resolution = args.resolution if args.resolution is not None else backend.default_resolution(case)
+    resolution = float(args.resolution if args.resolution is not None else backend.default_resolution(case))
     try:
-        quantities = backend.run(case, resolution)
-    except Exception as error:
-        print(f"error: {case.cli_name} with {backend.name} failed: {type(error).__name__}: {error}", file=sys.stderr)
+        check_run(backend, case, resolution)
+        if not args.no_cache and args.cache is not None:
+            from validation.preflight import writable_directory
+
+            writable_directory(args.cache, "--cache")
+    except ValueError as error:
+        raise UsageError(str(error)) from None
+    result, cached = _execute_run(backend, case, resolution, args.cache, not args.no_cache)
+    if result["status"] != "ok":
+        print(f"error: {case.cli_name} with {backend.name} failed: {result['error']}", file=sys.stderr)
         return 1
+    quantities = {k: v for k, v in result.items() if k not in ("status", "error")}
     record = {"case": case.cli_name, "backend": backend.name, "resolution": resolution,
-              "parameters": case.parameters(), **quantities, "reference": _references(case)}
+              "parameters": case.parameters(), **quantities, "cached": cached, "reference": _references(case)}
     if args.json:
         print(json.dumps(_json_safe(record), sort_keys=False))
     else:
         for key, value in record.items():
             print(f"{key:<24} {value}")
     return 0
+
+
+def _execute_run(backend: Any, case: Any, resolution: float, cache_dir: str | None,
+                 use_cache: bool) -> tuple[dict[str, Any], bool]:
+    """The run through the cache (:func:`validation.campaign.cached_run`), stdout sent to stderr meanwhile."""
+    from validation.campaign import cached_run
+
+    with _stdout_to_stderr():
+        return cached_run(backend, case, resolution, cache_dir, use_cache)
+
+
+@contextlib.contextmanager
+def _stdout_to_stderr():
+    """Send what is written to stdout, by Python or by C (gmsh writes to file descriptor 1), to stderr."""
+    sys.stdout.flush()
+    try:
+        saved = os.dup(1)
+    except OSError:  # no file descriptor 1 (a closed stdout): Python's stream only
+        saved = None
+    try:
+        if saved is not None:
+            os.dup2(2, 1)
+        with contextlib.redirect_stdout(sys.stderr):
+            yield
+    finally:
+        if saved is not None:
+            os.dup2(saved, 1)
+            os.close(saved)
 
 
 def _references(case: Any) -> dict[str, Any]:
@@ -139,16 +201,39 @@ def _references(case: Any) -> dict[str, Any]:
 
 
 def _campaign(args: argparse.Namespace) -> int:
+    from validation.cache import default_cache_dir
     from validation.campaign import campaign_executor, run_campaign
+    from validation.preflight import scheduler_address, worker_count, writable_directory, writable_file
     from validation.study.tiers import tier_specs
 
     try:
         specs = tier_specs(args.tier)
+        worker_count(args.workers)
+        scheduler_address(args.scheduler)
+        writable_file(args.out, "--out")
+        writable_directory(args.cache if args.cache is not None else default_cache_dir(), "--cache")
     except ValueError as error:
         raise UsageError(str(error)) from None
-    with campaign_executor(args.scheduler, args.workers) as executor:
-        table = run_campaign(specs, executor=executor, cache_dir=args.cache)
-    table.to_csv(args.out, index=False)
+    with contextlib.ExitStack() as stack:
+        try:
+            executor = stack.enter_context(campaign_executor(args.scheduler, args.workers))
+        except (OSError, TimeoutError) as error:  # no scheduler answers at that address
+            raise UsageError(f"--scheduler {args.scheduler}: cannot connect: {error}") from None
+        try:
+            table = run_campaign(specs, executor=executor, cache_dir=args.cache)
+        except ValueError as error:  # a spec the campaign refuses before running anything
+            raise UsageError(str(error)) from None
+    try:
+        table.to_csv(args.out, index=False)
+    except OSError as error:  # it was writable a moment ago: keep the table somewhere
+        import tempfile
+
+        fd, fallback = tempfile.mkstemp(prefix="results-", suffix=".csv")
+        with os.fdopen(fd, "w") as stream:
+            table.to_csv(stream, index=False)
+        print(f"error: cannot write --out {args.out!r}: {error.strerror or error}; the table is in {fallback}",
+              file=sys.stderr)
+        return 1
     counts = table["status"].value_counts().to_dict()
     print(f"{len(table)} runs ({', '.join(f'{n} {s}' for s, n in counts.items())}) -> {args.out}")
     return 0
