@@ -293,8 +293,18 @@ def packing_from_csv(
 ) -> Packing:
     """Load a bed (columns x,y,z,r in m, axis at x = y = 0, periodic in z) and validate it.
 
-    Raises ValueError naming the sphere that overlaps another, sticks through the wall or
-    lies outside 0 <= z < length; see :meth:`Packing.validate`.
+    The format, as :meth:`Packing.to_csv` writes it::
+
+        # tube_diameter_m = 0.0002
+        # length_m = 8.73e-05
+        x,y,z,r
+        1.2e-05,-3.4e-05,5.0e-06,1.923e-05
+        ...
+
+    (the comment lines may be replaced by the ``tube_diameter`` and ``length``
+    arguments). Raises ValueError naming the sphere that overlaps another, sticks through
+    the wall or lies outside 0 <= z < length; see :meth:`Packing.validate`. A
+    :class:`validation.cases.PackedBed` reads its CSV with this function when it is made.
     """
     packing = Packing.from_csv(path, tube_diameter=tube_diameter, length=length)
     packing.validate(overlap_tolerance)
