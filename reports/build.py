@@ -482,7 +482,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         worker_count(args.workers)
         scheduler_address(args.scheduler)
         writable_directory(args.out, "--out")
-        writable_directory(args.cache if args.cache is not None else default_cache_dir(), "--cache")
     except ValueError as error:
         print(f"error: {error}", file=sys.stderr)
         return 2

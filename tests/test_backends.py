@@ -121,7 +121,7 @@ def test_fem_packed_bed_from_the_command_line_uses_the_sph_packing():
     from validation.beds.correlations import permeability_ergun
 
     done = subprocess.run([sys.executable, "-m", "validation", "run", "packed-bed", "--backend", "fem",
-                           "--param", "diameter_ratio=3", "--resolution", "2.5", "--json"],
+                           "--param", "diameter_ratio=3", "--resolution", "2.5", "--json", "--no-cache"],
                           capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     record = json.loads(done.stdout.strip().splitlines()[-1])

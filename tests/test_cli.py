@@ -30,6 +30,12 @@ class EchoBackend:
                 "not_a_number": float("nan")}
 
 
+@pytest.fixture(autouse=True)
+def _own_cache(monkeypatch, tmp_path):
+    # `run` reads and writes the cache: each test its own, never ./cache
+    monkeypatch.setenv("MPBED_CACHE_DIR", str(tmp_path / "cache"))
+
+
 @pytest.fixture
 def echo(monkeypatch):
     backend = EchoBackend()

@@ -201,9 +201,8 @@ def _references(case: Any) -> dict[str, Any]:
 
 
 def _campaign(args: argparse.Namespace) -> int:
-    from validation.cache import default_cache_dir
     from validation.campaign import campaign_executor, run_campaign
-    from validation.preflight import scheduler_address, worker_count, writable_directory, writable_file
+    from validation.preflight import scheduler_address, worker_count, writable_file
     from validation.study.tiers import tier_specs
 
     try:
@@ -211,7 +210,8 @@ def _campaign(args: argparse.Namespace) -> int:
         worker_count(args.workers)
         scheduler_address(args.scheduler)
         writable_file(args.out, "--out")
-        writable_directory(args.cache if args.cache is not None else default_cache_dir(), "--cache")
+        # the cache is probed by run_campaign, and only if some run is not cached: a
+        # read-only shared cache that holds every result serves a campaign
     except ValueError as error:
         raise UsageError(str(error)) from None
     with contextlib.ExitStack() as stack:

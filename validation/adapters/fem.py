@@ -315,8 +315,7 @@ class FEMBackend:
         if type(case) not in RUNNERS:
             raise ValueError(f"the fem backend does not run case {case.cli_name!r}")
         if not (isinstance(resolution, (int, float)) and math.isfinite(resolution) and resolution >= 1):
-            raise ValueError(f"resolution = {resolution!r} is out of range: allowed resolution >= 1 "
-                             "(mesh size at most the length scale)")
+            raise ValueError(f"resolution must be >= 1 (mesh size at most the length scale), got {resolution!r}")
         if isinstance(case, PlanePoiseuille):
             _check_steady(case)
         return check_memory(estimate_memory_bytes(case, resolution),
