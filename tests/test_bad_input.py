@@ -183,6 +183,18 @@ def test_memory_estimates_grow_with_resolution_and_fit_the_defaults():
             assert small < memory_limit_bytes(), (module.__name__, case_class, small)
 
 
+@pytest.mark.parametrize("tier", ["quick", "paper"])
+def test_every_tier_run_passes_its_backends_checks(tier):
+    # the limits refuse what cannot run here, never a run of the study
+    from validation.study.tiers import tier_specs
+
+    for spec in tier_specs(tier):
+        backend = backends.BACKENDS[spec.backend]
+        if backends.supports(backend, spec.case):
+            resolution = spec.resolution if spec.resolution is not None else backend.default_resolution(spec.case)
+            assert backends.check_run(backend, spec.case, resolution) > 0
+
+
 def test_a_large_bed_is_refused_by_both_backends_and_the_limit_can_be_raised(monkeypatch):
     huge = PackedBed(diameter_ratio=50.0, length_in_particle_diameters=100.0)  # ~2 x 10^5 spheres
     # each at the seed's resolution of a particle: 6 SPH spacings, 5 FEM elements per d_p
