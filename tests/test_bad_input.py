@@ -14,7 +14,6 @@ import signal
 import subprocess
 import sys
 import textwrap
-import time
 from pathlib import Path
 
 import pytest
@@ -24,7 +23,13 @@ from hypothesis import strategies as st
 from validation import backends
 from validation.beds.packing import Packing
 from validation.campaign import RunSpec, run_campaign
-from validation.cases import CASES, PackedBed, SphereArray, case_from_params, parameter_info
+from validation.cases import (
+    CASES,
+    PackedBed,
+    SphereArray,
+    case_from_params,
+    parameter_info,
+)
 from validation.cli import main
 from validation.testing import FakeBackend
 

@@ -92,7 +92,7 @@ def _json_safe(value: Any) -> Any:
 
 
 def _list() -> int:
-    from validation.backends import BACKENDS, resolution_range, supports
+    from validation.backends import BACKENDS, supports
     from validation.cases import CASES, parameter_info
 
     for name, cls in CASES.items():
@@ -109,14 +109,18 @@ def _list() -> int:
 
 
 def _resolution_text(cls: type, names: Sequence[str]) -> str:
-    """Each backend's resolution range and default for the default case of ``cls``, e.g. ``sph 10 <= resolution <= 212 (default 32)``."""
-    from validation.backends import BACKENDS, resolution_range
+    """Each backend's resolution range and default for the default case of ``cls``, e.g. ``sph 10 <= resolution <= 212 (default 32)``.
+
+    The range is left out for a backend whose solver cannot be imported here (its
+    limits come from the solver's parameters), so that ``list`` works without it.
+    """
+    from validation.backends import BACKENDS, resolution_range, unavailable_reason
 
     case = cls()
     parts = []
     for name in names:
         backend = BACKENDS[name]
-        known = resolution_range(backend, case)
+        known = None if unavailable_reason(backend) else resolution_range(backend, case)
         span = "" if known is None else f"{known[0]:g} <= resolution <= {known[1]:g} "
         parts.append(f"{name} {span}(default {backend.default_resolution(case):g})")
     return "; ".join(parts) or "-"

@@ -13,7 +13,6 @@ the memory stays small.
 from __future__ import annotations
 
 import os
-
 from collections.abc import Callable
 
 __all__ = ["MAX_STEPS", "MEMORY_ENV_VAR", "MEMORY_FRACTION", "STEPS_ENV_VAR", "check_memory", "check_steps",
