@@ -232,14 +232,22 @@ RUNNERS: dict[type, tuple[Callable[[Any, Any, float], dict[str, Any]], float]] =
 
 #: Elements per mesh cell (a square or cube of side h, the mesh size) of gmsh's
 #: unstructured meshes, and peak memory per element (assembly, the P2/P1 saddle-point
-#: matrix, pyamg's hierarchy, gmsh), measured here (peak RSS, ``resource.getrusage``):
-#: SEE_BELOW. The bed's near-contact refinement puts more elements in each cell: its
-#: constant is from the bed at D/dp = 5.2, 5 per d_p (78k elements, 3.4 GB).
-FEM_ELEMENTS_PER_CELL = {2: 2.5, 3: 8.0}
-FEM_BED_ELEMENTS_PER_CELL = 13.0
-FEM_BYTES_PER_ELEMENT = {2: 3e3, 3: 45e3}
-#: The interpreter with numpy, scipy, scikit-fem, pyamg and gmsh loaded.
-FEM_BASE_BYTES = 0.5e9
+#: matrix and its solver, gmsh), measured here with ``resource.getrusage`` (peak RSS
+#: after the run less before it, in a fresh process), 2026-12-17: sphere cell (c = pi/48)
+#: at 8 and 14, 2640 and 12427 elements, 5.5 and 4.8 per cell, +124 and +536 MB, i.e.
+#: 42 kB per element between the two; cylinder array (c = 0.1) at 16 and 64, 578 and
+#: 8682 elements, 2.5 and 2.4 per cell, +33 and +402 MB, 45 kB per element between them
+#: (a direct solve in 2D, whose fill-in grows faster than the mesh: hence the margin to
+#: 60 kB). The bed's near-contact refinement puts more elements in each cell: 13 per
+#: cell of the tube at D/dp = 5.2, 5 per d_p (78k elements, 3.4 GB, 44 kB per element;
+#: docs/2026-12-13-fem-bed.md). Rounded up: an estimate that refuses a run that would
+#: have fitted costs a retry with MPBED_MAX_MEMORY_GB; one that admits a run that
+#: does not fit costs the machine.
+FEM_ELEMENTS_PER_CELL = {2: 2.6, 3: 6.0}
+FEM_BED_ELEMENTS_PER_CELL = 14.0
+FEM_BYTES_PER_ELEMENT = {2: 60e3, 3: 48e3}
+#: The interpreter with numpy, scipy, scikit-fem, pyamg and gmsh loaded (measured 0.20 GB).
+FEM_BASE_BYTES = 0.25e9
 
 
 def mesh_cells(case: Case, resolution: float) -> float:
