@@ -457,6 +457,9 @@ def test_any_parameters_give_a_checked_case_or_one_line_and_exit_2(invocation):
         lines = err.getvalue().strip().splitlines()
         assert len(lines) == 1 and lines[0].startswith("error: "), err.getvalue()
         assert "Traceback" not in err.getvalue()
+        # it names the culprit: a drawn parameter, the resolution, or the case the backend lacks
+        culprits = [*params, "resolution", "does not run case"]
+        assert any(c in lines[0] for c in culprits), (lines[0], culprits)
 
 
 class _Stop(Exception):

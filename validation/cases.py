@@ -397,10 +397,12 @@ class TaylorGreen(Case):
     def _check(self) -> None:
         exponent = 8.0 * math.pi**2 * self.velocity_amplitude * self.end_time / (self.box_length * self.re)
         if exponent > self.MAX_DECAY_EXPONENT:
+            latest = self.MAX_DECAY_EXPONENT * self.box_length * self.re / (8 * math.pi**2 * self.velocity_amplitude)
             raise ValueError(
-                f"end_time = {self.end_time!r} is too late for re = {self.re!r}: the vortex decays by "
+                f"end_time = {self.end_time!r} is too late for box_length = {self.box_length!r}, "
+                f"velocity_amplitude = {self.velocity_amplitude!r} and re = {self.re!r}: the vortex decays by "
                 f"exp(-{exponent:.3g}), beyond exp(-{self.MAX_DECAY_EXPONENT:g}) (double precision); "
-                f"allowed end_time <= {self.MAX_DECAY_EXPONENT * self.box_length * self.re / (8 * math.pi**2 * self.velocity_amplitude):.4g} s")
+                f"allowed end_time <= {latest:.4g} s")
 
     @property
     def viscosity(self) -> float:

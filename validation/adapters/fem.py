@@ -97,8 +97,10 @@ def _check_steady(case: PlanePoiseuille) -> None:
                                              / case.channel_height**2)
     if transient > STEADY_TRANSIENT_TOLERANCE:
         raise ValueError(
-            f"time = {case.time:g} s is too early for the fem backend, which solves steady flow: the start-up "
-            f"transient is {transient:.2g} of the steady velocity (> {STEADY_TRANSIENT_TOLERANCE:g}): use a later time")
+            f"time = {case.time:g} s is too early for the fem backend, which solves steady flow: with "
+            f"channel_height = {case.channel_height:g} m, viscosity = {case.viscosity:g} Pa s and density = "
+            f"{case.density:g} kg/m^3 the start-up transient is {transient:.2g} of the steady velocity "
+            f"(> {STEADY_TRANSIENT_TOLERANCE:g}): use a later time")
 
 
 def _fem_plane_poiseuille(fem: Any, case: PlanePoiseuille, mesh_size: float) -> dict[str, Any]:
@@ -259,18 +261,18 @@ def mesh_cells(case: Case, resolution: float) -> float:
     """
     r = float(resolution)
     if isinstance(case, PlanePoiseuille):
-        return r**2
+        return r * r
     if isinstance(case, CylinderArray):
-        return r**2 * (1.0 - case.solid_fraction)
+        return r * r * (1.0 - case.solid_fraction)
     if isinstance(case, SphereArray):
-        return r**3 * (1.0 - case.solid_fraction)
+        return r * r * r * (1.0 - case.solid_fraction)
     if isinstance(case, RectangularDuct):
         scale = 0.5 * min(case.width, case.height)
-        return r**3 * case.width * case.height / scale**2
+        return r * r * r * case.width * case.height / scale**2
     if isinstance(case, Pipe):
-        return r**3 * math.pi
+        return r * r * r * math.pi
     if isinstance(case, PackedBed):
-        return r**3 * 0.25 * math.pi * case.diameter_ratio**2 * case.length_in_particle_diameters
+        return r * r * r * 0.25 * math.pi * case.diameter_ratio**2 * case.length_in_particle_diameters
     raise ValueError(f"the fem backend does not run case {case.cli_name!r}")
 
 

@@ -267,7 +267,7 @@ def _cutoff_over_spacing(case: Case) -> float:
 
 
 def minimum_resolution(case: Case) -> int:
-    """Fewest particles across that the SPH backend runs ``case`` at, with the reason.
+    """Fewest particles across that the SPH backend runs ``case`` at.
 
     One periodic cell (sphere and cylinder arrays, Taylor-Green) must be longer than
     twice the neighbour cut-off (minimum image): n > 2 (3 + skin) h / L0, i.e. 10 at
@@ -287,17 +287,17 @@ def lattice_points(case: Case, n: int) -> float:
     """
     band = 2 * math.ceil(_cutoff_over_spacing(case))
     if isinstance(case, (SphereArray,)):
-        return float(n) ** 3
+        return float(n) * n * n
     if isinstance(case, (CylinderArray, TaylorGreen)):
-        return float(n) ** 2
+        return float(n) * n
     if isinstance(case, PlanePoiseuille):
         return float(max(_CHANNEL_PERIOD_CELLS, band + 1)) * (n + band)
     if isinstance(case, Pipe):
-        return float(n + band) ** 2 * _PIPE_PERIOD_CELLS
+        return float(n + band) * (n + band) * _PIPE_PERIOD_CELLS
     if isinstance(case, PackedBed):
         # bed_packing: the slice is L / spacing cells, at least minimum_periodic_cells
         cells = max(n * case.length_in_particle_diameters / case.diameter_ratio, minimum_periodic_cells())
-        return float(n + band) ** 2 * cells
+        return float(n + band) * (n + band) * cells
     raise ValueError(f"the sph backend does not run case {case.cli_name!r}")
 
 
@@ -315,8 +315,11 @@ def estimate_steps(case: Case, resolution: float) -> float | None:
         length, end_time = case.box_length, case.end_time
     else:
         return None
+    from sph.parameters import time_step_limits
+
     h = _h_over_spacing(case) * length / float(resolution)
-    return end_time / (0.125 * h * h / case.kinematic_viscosity)
+    step = time_step_limits(h, case.kinematic_viscosity, 0.0)["viscous"]
+    return end_time / step if step > 0 else math.inf  # h^2 underflows at absurd resolutions
 
 
 def estimate_memory_bytes(case: Case, resolution: float) -> float:
