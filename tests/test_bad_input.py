@@ -372,10 +372,16 @@ def test_run_reads_and_writes_the_cache_unless_told_not_to(fake, tmp_path, capsy
 
 
 def test_campaign_tests_run_from_another_folder(tmp_path):
+    # the packages of this checkout importable as an installed suite would make them,
+    # without its root on the path (which would make `tests` importable by accident)
+    site = tmp_path / "site"
+    site.mkdir()
+    for package in ("validation", "sph", "reference", "reports"):
+        (site / package).symlink_to(REPO / package)
     done = subprocess.run([sys.executable, "-m", "pytest", str(REPO / "tests" / "test_campaign.py"), "-q",
                            "-p", "no:cacheprovider", "-k", "default_process_pool"],
-                          cwd=tmp_path, capture_output=True, text=True, timeout=300,
-                          env={**os.environ, "PYTHONPATH": str(REPO)})
+                          cwd=tmp_path, capture_output=True, text=True, timeout=300, check=False,
+                          env={**os.environ, "PYTHONPATH": str(site)})
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
 
 
