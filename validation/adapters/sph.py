@@ -245,12 +245,17 @@ _PIPE_PERIOD_CELLS = 11
 
 #: Peak memory of a run = SPH_BASE_BYTES + lattice points x (SPH_BYTES_PER_POINT +
 #: SPH_BYTES_PER_NEIGHBOUR x neighbours per point). The base is the interpreter with
-#: numpy, scipy and numba's compiled kernels; per point, the neighbour lists and the
-#: pair quantities dominate. Measured here (peak RSS, ``resource.getrusage``) on the
-#: sphere cell (h = 1.5 spacings, ~380 neighbours) at 12 and 24 across: SEE_BELOW.
-SPH_BASE_BYTES = 0.5e9
-SPH_BYTES_PER_POINT = 200.0
-SPH_BYTES_PER_NEIGHBOUR = 12.0
+#: numpy, scipy and numba's compiled kernels (measured 0.20 GB); per point, the particle
+#: arrays, and per neighbour the neighbour lists and pair quantities. Measured here,
+#: 2026-12-17, as the growth of the peak RSS (``resource.getrusage``) over 3 steps after a
+#: warm-up run in the same process: Taylor-Green at 300 across (90,000 points, 68
+#: neighbours within 3 h + skin at h = 1.5 L0) +286 MB, 3.18 kB per point; the sphere
+#: cell at 32 across (32,768 points, 421 neighbours) +373 MB, 11.4 kB per point. The two
+#: give 1.6 kB + 23.3 B per neighbour; rounded up by about 20 % (see
+#: validation.adapters.fem on why up).
+SPH_BASE_BYTES = 0.25e9
+SPH_BYTES_PER_POINT = 2000.0
+SPH_BYTES_PER_NEIGHBOUR = 28.0
 
 
 def _h_over_spacing(case: Case) -> float:
