@@ -275,7 +275,7 @@ def test_pool_workers_die_when_the_parent_is_killed(tmp_path):
         tracker = [c for c in psutil.Process(parent.pid).children() if c.pid not in {w.pid for w in workers}]
         os.kill(parent.pid, signal.SIGKILL)
         parent.wait(10)
-        gone, alive = psutil.wait_procs(workers + tracker, timeout=10)
+        _, alive = psutil.wait_procs(workers + tracker, timeout=10)
         assert not alive, f"still running after the parent was killed: {alive}"
     finally:
         if parent.poll() is None:
@@ -308,7 +308,7 @@ def test_report_out_onto_a_file_exits_2_before_the_campaign(tmp_path, capsys, mo
     target.write_text("")
     for out in (target, target / "sub"):
         status = build.main(["--out", str(out), "--cache", str(tmp_path / "cache")])
-        out_text, err = capsys.readouterr()
+        _, err = capsys.readouterr()
         assert status == 2 and len(err.strip().splitlines()) == 1 and "--out" in err, err
     status = build.main(["--out", str(tmp_path / "out"), "--workers", "-2"])
     assert status == 2 and "--workers" in capsys.readouterr().err
