@@ -23,8 +23,10 @@ __all__ = [
     "Backend",
     "accuracy",
     "builtin_backends",
+    "check_run",
     "get_backend",
     "seed_resolution",
+    "resolution_range",
     "supports",
     "unavailable_reason",
 ]
@@ -69,6 +71,24 @@ def seed_resolution(backend: Backend, case: Case) -> float | None:
     """The seed paper's resolution of ``case`` on ``backend``, or None where it has none."""
     check = getattr(backend, "seed_resolution", None)
     return check(case) if callable(check) else None
+
+
+def check_run(backend: Backend, case: Case, resolution: float) -> float | None:
+    """Refuse, before anything is allocated, a run ``backend`` cannot make; return its memory estimate.
+
+    Calls the backend's optional ``check(case, resolution)``, which raises ValueError
+    naming the parameter at fault (the resolution, a parameter the backend cannot run,
+    a run too large for this machine) and returns the estimated peak memory in bytes.
+    None for a backend without ``check`` (nothing is known before it runs).
+    """
+    check = getattr(backend, "check", None)
+    return check(case, resolution) if callable(check) else None
+
+
+def resolution_range(backend: Backend, case: Case) -> tuple[float, float] | None:
+    """(coarsest, finest) resolution ``backend`` takes for ``case`` here, or None if it does not say."""
+    known = getattr(backend, "resolution_range", None)
+    return known(case) if callable(known) else None
 
 
 def unavailable_reason(backend: Backend) -> str | None:
