@@ -54,7 +54,7 @@ def test_cli_says_on_stderr_when_a_run_is_not_resolved_and_accepts_seed(capsys, 
 
     monkeypatch.setattr(sph, "run", fake_run)
     assert main(["run", "packed-bed", "--backend", "sph", "--param", "diameter_ratio=7.5",
-                 "--resolution", "seed", "--json"]) == 0
+                 "--resolution", "seed", "--json", "--no-cache"]) == 0
     err = capsys.readouterr().err
     assert seen["resolution"] == 32.0
     assert "not resolved" in err and "--resolution 116 would be" in err
