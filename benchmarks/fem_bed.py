@@ -23,8 +23,8 @@ from concurrent.futures import ProcessPoolExecutor
 def _run_one(diameter_ratio, packing_resolution, mesh_size, shrink, contact_size):
     from reference.bed import solve_packed_tube
     from validation.adapters.fem import fem_bed_packing
-    from validation.cases import PackedBed
     from validation.beds.correlations import permeability_ergun
+    from validation.cases import PackedBed
 
     case = PackedBed(diameter_ratio=diameter_ratio)
     packing, note = fem_bed_packing(case, packing_resolution)

@@ -83,8 +83,8 @@ import resource
 import time
 
 from validation.adapters.sph_bed import run_packed_bed
-from validation.study.instances import BED_SUPERFICIAL_VELOCITY
 from validation.cases import PackedBed
+from validation.study.instances import BED_SUPERFICIAL_VELOCITY
 
 
 def main(argv=None):

@@ -17,9 +17,16 @@ except importlib.metadata.PackageNotFoundError:
     __version__ = "0+unknown"
 
 from .bed import PackedTubeResult, solve_packed_tube
-from .cases import (ChannelResult, CylinderArrayResult, SphereArrayResult,
-                    solve_cylinder_array, solve_duct, solve_pipe, solve_plane_channel,
-                    solve_sphere_array)
+from .cases import (
+    ChannelResult,
+    CylinderArrayResult,
+    SphereArrayResult,
+    solve_cylinder_array,
+    solve_duct,
+    solve_pipe,
+    solve_plane_channel,
+    solve_sphere_array,
+)
 from .meshes import MeshGenerationError
 
 __all__ = ["__version__", "PackedTubeResult", "solve_packed_tube", "ChannelResult", "CylinderArrayResult", "SphereArrayResult",

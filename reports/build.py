@@ -46,9 +46,9 @@ from matplotlib.figure import Figure  # noqa: E402
 from reports import figures, pdf, records  # noqa: E402
 from reports.document import Bullets, FigureBlock, Section, TableBlock, Text, cell_text, table_block  # noqa: E402
 from validation.backends import BACKENDS, supports, unavailable_reason  # noqa: E402
-from validation.cases import CASES  # noqa: E402
 from validation.cache import code_version, default_cache_dir, git_commit  # noqa: E402
 from validation.campaign import campaign_executor, run_campaign  # noqa: E402
+from validation.cases import CASES  # noqa: E402
 from validation.claims import Claim, evaluate_claims  # noqa: E402
 from validation.study.claims import claims_for_tier  # noqa: E402
 from validation.study.tiers import tier_specs  # noqa: E402

@@ -18,7 +18,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from validation.cases import CASES, SphereArray  # noqa: E402
+from validation.cases import CASES  # noqa: E402
 from validation.claims import observed_order  # noqa: E402
 from validation.references import reference_values  # noqa: E402
 from validation.study.instances import SEED_SPHERE  # noqa: E402
@@ -421,8 +421,8 @@ def bed_correlation_table(table: pd.DataFrame) -> pd.DataFrame | None:
     out: it is another packing at the sweep's smallest D/dp, drawn in its own figure, and
     would count D/dp = 5.2 twice. None without bed runs.
     """
-    from validation.study.instances import BED_STUDY
     from validation.claims import select_runs
+    from validation.study.instances import BED_STUDY
 
     rows = _bed_runs(table)
     if rows.empty:
@@ -460,8 +460,8 @@ def bed_correlation_table(table: pd.DataFrame) -> pd.DataFrame | None:
 def bed_study_runs(table: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
     """(SPH, FEM) successful runs of the bed resolution study (validation.study.instances.BED_STUDY),
     sorted by resolution; empty frames where there are none."""
-    from validation.study.instances import BED_STUDY
     from validation.claims import select_runs
+    from validation.study.instances import BED_STUDY
 
     runs = []
     for backend in ("sph", "fem"):

@@ -25,8 +25,19 @@ from reportlab.lib.pagesizes import A4
 from reportlab.lib.styles import ParagraphStyle
 from reportlab.lib.units import mm
 from reportlab.pdfbase.pdfmetrics import stringWidth
-from reportlab.platypus import (BaseDocTemplate, Flowable, Frame, Image, KeepTogether, PageBreak, PageTemplate,
-                                Paragraph, Spacer, Table, TableStyle)
+from reportlab.platypus import (
+    BaseDocTemplate,
+    Flowable,
+    Frame,
+    Image,
+    KeepTogether,
+    PageBreak,
+    PageTemplate,
+    Paragraph,
+    Spacer,
+    Table,
+    TableStyle,
+)
 from reportlab.platypus.tableofcontents import TableOfContents
 
 from reports.document import VERDICTS, Bullets, FigureBlock, Section, TableBlock, Text
@@ -348,7 +359,8 @@ def write_pdf(path: Path, sections: Sequence[Section], *, title: str, subtitle: 
     Two passes (reportlab's ``multiBuild``) put the page numbers into the table of contents.
     """
     doc = _ReportDoc(path, footer=f"{title}, {subtitle}", title=_plain(f"{title} ({subtitle})"),
-                     author="mpbed-vv", creator="mpbed-vv reports.pdf (reportlab)", subject="verification and validation of creeping flow in micro-packed beds",
+                     author="mpbed-vv", creator="mpbed-vv reports.pdf (reportlab)",
+                     subject="verification and validation of creeping flow in micro-packed beds",
                      pageCompression=1 if compress else 0)
     styles = _styles()
     contents = TableOfContents()

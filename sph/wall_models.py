@@ -30,8 +30,14 @@ import scipy.sparse
 from . import operators as ops
 from .geometry import Domain
 from .neighbours import neighbour_lists
-from .walls import (dummy_image_interpolation, dummy_parents, dummy_wall_particles, mirror_pairs,
-                    mirror_stress, place_mirrors)
+from .walls import (
+    dummy_image_interpolation,
+    dummy_parents,
+    dummy_wall_particles,
+    mirror_pairs,
+    mirror_stress,
+    place_mirrors,
+)
 
 
 class WallModel(ABC):

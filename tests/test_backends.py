@@ -117,8 +117,8 @@ def test_fem_packed_bed_from_the_command_line_uses_the_sph_packing():
     import sys
 
     from validation.adapters.fem import FEM_BED_PACKING_RESOLUTION
-    from validation.beds.geometry import bed_packing
     from validation.beds.correlations import permeability_ergun
+    from validation.beds.geometry import bed_packing
 
     done = subprocess.run([sys.executable, "-m", "validation", "run", "packed-bed", "--backend", "fem",
                            "--param", "diameter_ratio=3", "--resolution", "2.5", "--json", "--no-cache"],

@@ -1,5 +1,7 @@
-"""Unit tests of the bed pipeline (validation.beds, validation.adapters.sph_bed): the Darcy fit, radial binning, the tube superficial
-velocity, the bed set-up, and one smoke run of the whole pipeline (plumbing only)."""
+"""Unit tests of the bed pipeline (validation.beds, validation.adapters.sph_bed).
+
+The Darcy fit, radial binning, the tube superficial velocity, the bed set-up, and one smoke
+run of the whole pipeline (plumbing only)."""
 
 import math
 
@@ -12,7 +14,6 @@ from validation.beds.darcy import darcy_fit
 from validation.beds.geometry import bed_packing, minimum_periodic_cells
 from validation.beds.profiles import radial_bins
 from validation.cases import PackedBed
-
 
 # --- Darcy fit -------------------------------------------------------------------------
 

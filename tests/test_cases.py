@@ -11,9 +11,9 @@ from hypothesis import strategies as st
 
 from validation.cases import (
     CASES,
+    CylinderArray,
     PackedBed,
     SphereArray,
-    CylinderArray,
     TaylorGreen,
     case_from_params,
     parameter_info,

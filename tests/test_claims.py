@@ -7,10 +7,10 @@ import math
 import pandas as pd
 import pytest
 
+from validation.cases import SphereArray
 from validation.claims import Claim, evaluate_claims, judge, observed_order, select_runs
 from validation.study import claims as claims_module
 from validation.study.instances import SEED_SPHERE
-from validation.cases import SphereArray
 
 
 def _row(case, backend, resolution, status="ok", error=None, **quantities):

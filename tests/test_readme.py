@@ -11,11 +11,11 @@ def test_readme_backend_example_runs_in_a_campaign(tmp_path):
     block = re.search(r"```python\n(.*?)```", text, re.S).group(1)
     namespace = {}
     exec(compile(block, "README.md", "exec"), namespace)
+    from concurrent.futures import ThreadPoolExecutor
+
     from validation.backends import BACKENDS
     from validation.campaign import RunSpec, run_campaign
     from validation.cases import PlanePoiseuille
-
-    from concurrent.futures import ThreadPoolExecutor
 
     try:
         # defined by exec, the class does not pickle: run it in a thread, as the README says

@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 import scipy.sparse.linalg as spla
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from skfem import Basis, BilinearForm, ElementTriP2, LinearForm, asm
 from skfem.helpers import dot, grad
 

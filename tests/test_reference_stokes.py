@@ -12,9 +12,14 @@ import numpy as np
 import pytest
 
 from reference import analytic
-from reference.cases import (extrapolate_to_touching, solve_cylinder_array,
-                             solve_duct, solve_pipe, solve_plane_channel,
-                             solve_sphere_array)
+from reference.cases import (
+    extrapolate_to_touching,
+    solve_cylinder_array,
+    solve_duct,
+    solve_pipe,
+    solve_plane_channel,
+    solve_sphere_array,
+)
 from reference.meshes import MeshGenerationError, _gmsh_model, sphere_in_periodic_cube
 
 SEED_FRACTION = math.pi / 48  # d / L = 0.5, the seed paper's cell

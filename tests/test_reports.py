@@ -11,8 +11,8 @@ import pytest
 
 from reports import build, figures, pdf, records
 from reports.document import Section, TableBlock
-from validation.study import claims as claims_module
 from validation.cases import PlanePoiseuille, SphereArray
+from validation.study import claims as claims_module
 
 K_SEED = 2.8419  # K at c = pi/48 (docs/reference-facts.md); only used to make a synthetic table here
 

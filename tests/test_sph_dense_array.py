@@ -13,7 +13,6 @@ notes in docs/2026-12-13-sph-bed-runs.md must be revisited with it.
 
 import math
 
-import numpy as np
 import pytest
 
 from reference.analytic import sphere_array_drag_zick_homsy

@@ -5,7 +5,6 @@ taken from reference.analytic so that sph/ is tested on its own.
 """
 
 import numpy as np
-import pytest
 
 from sph.setups import plane_channel
 

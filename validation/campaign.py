@@ -38,7 +38,15 @@ from typing import Any
 import pandas as pd
 
 from validation.backends import BACKENDS, Backend, supports
-from validation.cache import cache_key, code_version, default_cache_dir, git_commit, read_result, run_identity, write_result
+from validation.cache import (
+    cache_key,
+    code_version,
+    default_cache_dir,
+    git_commit,
+    read_result,
+    run_identity,
+    write_result,
+)
 from validation.cases import Case, case_name
 from validation.preflight import writable_directory
 

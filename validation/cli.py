@@ -127,7 +127,9 @@ def _default_note(backend: Any, case: Any) -> str:
 
 
 def _resolution_text(cls: type, names: Sequence[str]) -> str:
-    """Each backend's resolution range and default for the default case of ``cls``, e.g. ``sph 10 <= resolution <= 212 (default 32)``.
+    """Each backend's resolution range and default for the default case of ``cls``.
+
+    For example ``sph 10 <= resolution <= 212 (default 32)``.
 
     The range is left out for a backend whose solver cannot be imported here (its
     limits come from the solver's parameters), so that ``list`` works without it.

@@ -154,7 +154,7 @@ def classify_convergence(spacings, values) -> tuple[str, float]:
     ``'oscillatory'``             :math:`-1 < R < 0`
     ``'oscillatory divergence'``  :math:`R \le -1`
     ``'grid independent'``        all three equal
-    ``'indeterminate'``           :math:`f_1 = f_2 
+    ``'indeterminate'``           :math:`f_1 = f_2
 e f_3` (:math:`R = 0`)
     ============================  =============================================
 

@@ -32,14 +32,13 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from validation.beds.correlations import bed_correlations, permeability_ergun
 from validation.beds.darcy import darcy_fit
-from validation.beds.geometry import BedGeometry, bed_packing, minimum_periodic_cells
+from validation.beds.geometry import BedGeometry, bed_packing
 from validation.beds.packing import radial_porosity_profile
 from validation.beds.profiles import radial_bins
 from validation.cases import PackedBed

@@ -26,8 +26,8 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 import fluids.packed_bed
+import numpy as np
 import scipy.special
 
 __all__ = [

@@ -16,8 +16,16 @@ import pandas as pd
 from validation.adapters.sph_bed import BED_SPH_PARAMETERS
 from validation.beds.porosity import mean_porosity_benyahia_oneil, mean_porosity_dixon, mean_porosity_foumeny
 from validation.cases import CylinderArray, Pipe, PlanePoiseuille, RectangularDuct, SphereArray, TaylorGreen
-from validation.claims import (Claim, convergence_claim, finest_claim, finest_ok, judge, missing, select_runs,
-                               why_missing)
+from validation.claims import (
+    Claim,
+    convergence_claim,
+    finest_claim,
+    finest_ok,
+    judge,
+    missing,
+    select_runs,
+    why_missing,
+)
 from validation.convergence import convergence_study, spacing_from_counts
 from validation.references import reference_values
 from validation.study.instances import (
@@ -41,7 +49,8 @@ def claim_fem_sphere_drag(table: pd.DataFrame) -> Claim:
         table, "fem-sphere-array-K",
         "FEM drag K of a sphere in the seed's periodic cell (c = pi/48) matches the periodic-array value",
         SEED_SPHERE, "fem", "K", "K_periodic", 1e-3,
-        "docs/targets.md: FEM converged to about 0.1 % (0.06 % measured at 20 elements across); docs/reference-facts.md: the series is good to ~0.1 % at c <= 0.125")
+        "docs/targets.md: FEM converged to about 0.1 % (0.06 % measured at 20 elements across); "
+        "docs/reference-facts.md: the series is good to ~0.1 % at c <= 0.125")
 
 
 def claim_sph_sphere_drag(table: pd.DataFrame) -> Claim:
