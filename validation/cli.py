@@ -57,6 +57,9 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--json", action="store_true", help="print one JSON record")
     run.add_argument("--cache", default=None, help="cache directory (default $MPBED_CACHE_DIR or ./cache)")
     run.add_argument("--no-cache", action="store_true", help="neither read nor write the cache")
+    run.add_argument("--vtk", default=None, metavar="DIR",
+                     help="write the run's fields (particles, mesh or voxels) to DIR as VTK for ParaView; "
+                          "the run is made, not read from the cache")
 
     campaign = commands.add_parser("campaign", help="run a tier of the campaign through the cache")
     campaign.add_argument("--tier", default="quick", help="quick or paper")
@@ -164,21 +167,33 @@ def _run(args: argparse.Namespace) -> int:
         return 1
     try:
         check_run(backend, case, resolution)
-        if not args.no_cache and args.cache is not None:
-            from validation.preflight import writable_directory
+        from validation.preflight import writable_directory
 
+        if not args.no_cache and args.cache is not None:
             writable_directory(args.cache, "--cache")
+        if args.vtk is not None:
+            writable_directory(args.vtk, "--vtk")
     except ValueError as error:
         raise UsageError(str(error)) from None
     _warn_if_not_resolved(backend, case, resolution)
-    result, cached = _execute_run(backend, case, resolution, args.cache, not args.no_cache)
+    if args.vtk is None:
+        result, cached = _execute_run(backend, case, resolution, args.cache, not args.no_cache)
+        written: list[str] = []
+    else:
+        from validation.adapters.fields import fields_to
+
+        with fields_to(args.vtk) as files:
+            result, cached = _execute_run(backend, case, resolution, args.cache, False)
+        written = [str(path) for path in files]
+        print(f"fields: {', '.join(written) or 'none (this backend writes no fields for this case)'}",
+              file=sys.stderr)
     if result["status"] != "ok":
         print(f"error: {case.cli_name} with {backend.name} failed: {result['error']}", file=sys.stderr)
         return 1
     quantities = {k: v for k, v in result.items() if k not in ("status", "error")}
     record = {"case": case.cli_name, "backend": backend.name, "resolution": resolution,
               "parameters": case.parameters(), **quantities, "cached": cached, "reference": _references(case),
-              "units": _units(quantities)}
+              "units": _units(quantities), **({"fields": written} if args.vtk is not None else {})}
     if args.json:
         print(json.dumps(_json_safe(record), sort_keys=False))
     else:

@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 
 from validation.adapters.availability import missing_modules
+from validation.adapters.fields import save_fields
 from validation.adapters.resources import check_memory, largest_fitting_resolution
 from validation.beds.correlations import bed_correlations
 from validation.beds.geometry import SEED_PACKING_RESOLUTION, bed_packing
@@ -33,6 +34,7 @@ def _solver_record(result: Any) -> dict[str, Any]:
 def _fem_sphere_array(fem: Any, case: SphereArray, mesh_size: float) -> dict[str, Any]:
     result = fem.solve_sphere_array(case.solid_fraction, mesh_size, viscosity=case.viscosity,
                                     body_force_density=1.0, cell_length=case.cell_length)
+    save_fields(result, "fem-sphere-array")
     # Stokes flow is linear in the body force: scale to the case's superficial velocity.
     scale = case.superficial_velocity / result.superficial_velocity
     return {
@@ -52,6 +54,7 @@ def _fem_sphere_array(fem: Any, case: SphereArray, mesh_size: float) -> dict[str
 def _fem_cylinder_array(fem: Any, case: CylinderArray, mesh_size: float) -> dict[str, Any]:
     result = fem.solve_cylinder_array(case.solid_fraction, mesh_size, viscosity=case.viscosity,
                                       body_force_density=1.0, cell_length=case.cell_length)
+    save_fields(result, "fem-cylinder-array")
     scale = case.superficial_velocity / result.superficial_velocity
     return {
         "F_over_mu_U": float(result.F_over_mu_U),
@@ -107,6 +110,7 @@ def _fem_plane_poiseuille(fem: Any, case: PlanePoiseuille, mesh_size: float) -> 
     _check_steady(case)
     result = fem.solve_plane_channel(case.channel_height, mesh_size, viscosity=case.viscosity,
                                      body_force_density=case.density * case.body_force)
+    save_fields(result, "fem-plane-poiseuille")
     # Positions from the lower wall, as reference_profile expects.
     return {**_channel_record(result), **_channel_profile(result, across=1, other=None, half_band=0.0)}
 
@@ -115,6 +119,7 @@ def _fem_duct(fem: Any, case: RectangularDuct, mesh_size: float) -> dict[str, An
     # reference.cases.solve_duct: -a < y < a, -b < z < b, mesh size over min(a, b).
     a, b = case.width / 2.0, case.height / 2.0
     result = fem.solve_duct(a, b, mesh_size, viscosity=case.viscosity, body_force_density=case.pressure_gradient)
+    save_fields(result, "fem-duct")
     # Profile across the width (y) near mid-height: DOFs with |z| <= 5 % of b.
     return {**_channel_record(result), **_channel_profile(result, across=1, other=2, half_band=0.05 * b)}
 
@@ -122,6 +127,7 @@ def _fem_duct(fem: Any, case: RectangularDuct, mesh_size: float) -> dict[str, An
 def _fem_pipe(fem: Any, case: Pipe, mesh_size: float) -> dict[str, Any]:
     radius = case.diameter / 2.0
     result = fem.solve_pipe(radius, mesh_size, viscosity=case.viscosity, body_force_density=case.pressure_gradient)
+    save_fields(result, "fem-pipe")
     return {**_channel_record(result), **_channel_profile(result, across=1, other=2, half_band=0.05 * radius)}
 
 
@@ -182,6 +188,7 @@ def fem_packed_bed(case: PackedBed, mesh_size: float, packing_resolution: float 
     result = fem.solve_packed_tube(0.5 * packing.tube_diameter, packing.length, packing.centres, packing.radii,
                                    mesh_size, shrink=shrink, viscosity=case.viscosity, body_force_density=1.0,
                                    contact_size=mesh_size / FEM_BED_CONTACT_REFINEMENT)
+    save_fields(result, "fem-packed-bed")
     k = float(result.permeability)
     return {
         "porosity": float(porosity),

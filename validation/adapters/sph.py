@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from validation.adapters.availability import missing_modules
+from validation.adapters.fields import save_fields
 from validation.adapters.resources import check_memory, check_steps, largest_fitting_resolution
 from validation.adapters.sph_bed import BED_SPH_PARAMETERS, STEADY_TOLERANCE, run_packed_bed
 from validation.beds.geometry import SEED_PACKING_RESOLUTION, check_csv_slice, minimum_periodic_cells
@@ -70,6 +71,7 @@ def run_sphere_array(case: SphereArray, resolution: float) -> dict[str, Any]:
     # the force fixed and windows of 2 tau.
     result = sim.run(end_time=30 * tau, steady_tolerance=STEADY_TOLERANCE, steady_window=0.5 * tau,
                      record_every=5, progress=False)
+    save_fields(result, "sph-sphere-array")
     u = float(result.superficial_velocity[0])
     g = float(result.mean_pressure_gradient[0])
     k_measured = g * case.cell_length ** 3 / (6 * math.pi * case.viscosity * a * u)
@@ -108,6 +110,7 @@ def run_cylinder_array(case: CylinderArray, resolution: float) -> dict[str, Any]
     start = time.perf_counter()
     result = sim.run(end_time=60 * tau, steady_tolerance=STEADY_TOLERANCE, steady_window=2 * tau,
                      record_every=5, progress=False)
+    save_fields(result, "sph-cylinder-array")
     u = float(result.superficial_velocity[0])
     grad = float(result.mean_pressure_gradient[0])
     force = result.body_forces[0]
@@ -131,6 +134,7 @@ def run_plane_poiseuille(case: PlanePoiseuille, resolution: float) -> dict[str, 
                                    case.viscosity, dim=2)
     start = time.perf_counter()
     result = sim.run(end_time=case.time, progress=False)
+    save_fields(result, "sph-plane-poiseuille")
     s = result.state
     y, u = s.positions[:, 1], s.velocities[:, 0]
     exact = poiseuille_plane_startup(y, s.time, case.channel_height, case.body_force,
@@ -168,6 +172,7 @@ def run_pipe(case: Pipe, resolution: float) -> dict[str, Any]:
     start = time.perf_counter()
     result = sim.run(end_time=30 * tau, steady_tolerance=STEADY_TOLERANCE, steady_window=tau,
                      record_every=5, progress=False)
+    save_fields(result, "sph-pipe")
     s = result.state
     r = np.hypot(s.positions[:, 0] - radius, s.positions[:, 1] - radius)
     w = s.velocities[:, 2]
@@ -197,6 +202,7 @@ def run_taylor_green(case: TaylorGreen, resolution: float) -> dict[str, Any]:
     start = time.perf_counter()
     ke0 = sim.kinetic_energy()
     result = sim.run(end_time=case.end_time, record_every=5, progress=False)
+    save_fields(result, "sph-taylor-green")
     t = np.asarray(result.history.time)
     ke = np.asarray(result.history.kinetic_energy)
     # velocity decays as exp(b t): b is half the slope of ln KE (least squares through t = 0)

@@ -36,6 +36,7 @@ from typing import Any
 
 import numpy as np
 
+from validation.adapters.fields import save_fields
 from validation.beds.correlations import bed_correlations, permeability_ergun
 from validation.beds.darcy import darcy_fit
 from validation.beds.geometry import BedGeometry, bed_packing
@@ -232,6 +233,7 @@ def run_packed_bed(case: PackedBed, resolution: float, max_steps_per_velocity: i
         steps.append(int(result.steps))
         steady.append(bool(result.steady))
     fit = darcy_fit(velocities, gradients, case.viscosity)
+    save_fields(result, "sph-packed-bed")  # the fastest run's particles
 
     s = result.state
     volume = sim.mass / s.density
