@@ -1,0 +1,15 @@
+"""Lattice-Boltzmann (lbmpy) reference solver for periodic creeping flow.
+
+:mod:`reference.lbm.geometry`: solids, voxelisation and link-wall distances (numpy
+only); :mod:`reference.lbm.solver`: :func:`solve_lbm` and :class:`LBMResult`;
+:mod:`reference.lbm.cases`: the cases of :mod:`reference.cases` and
+:func:`reference.bed.solve_packed_tube` on the lattice.  lbmpy is imported only
+when a solve runs, so importing this package never needs it.
+"""
+
+from .geometry import Solids
+from .solver import (DEFAULT_WALL, LBMNotSteady, LBMResult, LBMUnavailable, LBMUnstable,
+                     bytes_per_cell, check_available, memory_estimate, solve_lbm)
+
+__all__ = ["Solids", "DEFAULT_WALL", "LBMNotSteady", "LBMResult", "LBMUnavailable",
+           "LBMUnstable", "bytes_per_cell", "check_available", "memory_estimate", "solve_lbm"]

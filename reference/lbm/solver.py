@@ -1,0 +1,468 @@
+"""Periodic lattice-Boltzmann Stokes solver (lbmpy): TRT, Guo forcing, no-slip solids.
+
+:func:`solve_lbm` voxelises a :class:`~reference.lbm.geometry.Solids` in a fully
+periodic box, drives the fluid with a uniform body force density f along one axis,
+runs D3Q19 (D2Q9 in 2D) TRT with the magic parameter Lambda = 3/16 and Guo forcing
+(``compressible=False``) to steady state, and returns Darcy's permeability
+k = mu U / f with U the superficial velocity over the whole box cross-section.
+
+Lattice units inside, SI in and out.  Stokes flow is linear in f, so the lattice
+force is chosen for a small lattice velocity (``target_velocity``, estimated from a
+permeability guess) and the velocities are scaled back to the requested f; the
+permeability does not depend on f in the creeping limit (the lattice Reynolds
+number stays O(target_velocity x pore size / nu_lu), and the run refuses a max
+lattice speed above 0.1, where compressibility errors of O(Ma^2) appear).
+
+lbmpy is imported inside the functions; :class:`LBMUnavailable` says what is
+missing (lbmpy, or a C++ compiler: pystencils compiles the kernels with g++ or
+clang++ at first use and caches them in the user's cache directory).
+"""
+
+import math
+import shutil
+import time
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+
+from .geometry import (Solids, count_boundary_links, hydraulic_diameter, link_wall_distances,
+                       voxelise)
+
+#: TRT magic parameter Lambda = (1/w_even - 1/2)(1/w_odd - 1/2); 3/16 puts half-way
+#: bounce-back walls exactly half-way for Poiseuille flow (Ginzburg & d'Humieres 2003).
+MAGIC = 3.0 / 16.0
+
+#: wall treatments: interpolated (Bouzidi et al. 2001, linear), lbmpy's quadratic
+#: interpolated bounce-back, and plain half-way bounce-back (staircase)
+WALLS = ("bouzidi", "quadratic", "bounce-back")
+
+#: default wall treatment; chosen from the sphere-array convergence study in
+#: ``docs/2026-12-17-lbm.md`` (see :func:`solve_lbm`)
+DEFAULT_WALL = "bouzidi"
+
+DEFAULT_MAX_MEMORY = 16e9
+
+
+class LBMUnavailable(RuntimeError):
+    """lbmpy or a C++ compiler for its kernels is missing."""
+
+
+class LBMNotSteady(RuntimeError):
+    """The flow rate did not reach steady state within ``max_steps``."""
+
+
+class LBMUnstable(RuntimeError):
+    """Lattice speed above the Mach limit, non-finite values, or mass not conserved."""
+
+
+def check_available():
+    """Raise :class:`LBMUnavailable` naming what is missing; return lbmpy's version."""
+    try:
+        import lbmpy  # noqa: F401
+        import pystencils  # noqa: F401
+    except ImportError as error:
+        raise LBMUnavailable(
+            f"the lattice-Boltzmann solver needs lbmpy 2.x (pip install 'lbmpy>=2.0,<3'): "
+            f"{error}") from error
+    # pystencils 2 builds its CPU kernels as C++ extension modules (g++ or clang++)
+    if shutil.which("g++") is None and shutil.which("clang++") is None:
+        found = [c for c in ("cc", "gcc") if shutil.which(c)]
+        raise LBMUnavailable(
+            "the lattice-Boltzmann solver needs a C++ compiler (g++ or clang++) on PATH "
+            "to compile lbmpy's kernels" + (f"; found only {', '.join(found)}" if found else ""))
+    return lbmpy.__version__
+
+
+def bytes_per_cell(dim):
+    """Estimated memory per lattice cell, bytes, for the solver's arrays (double).
+
+    Two PDF grids (Q values each, Q = 19 in 3D, 9 in 2D), lbmpy's velocity and
+    density fields, its flag field (uint32), this module's solid mask and labels
+    (bool + int32), and transient coordinate arrays of the boundary setup and the
+    velocity copies of the result (~3 doubles per axis).
+
+    >>> bytes_per_cell(3), bytes_per_cell(2)
+    (417, 225)
+    """
+    q = 19 if dim == 3 else 9
+    return 2 * q * 8 + (dim + 1) * 8 + 4 + 1 + 4 + 3 * dim * 8
+
+
+def memory_estimate(shape):
+    """Estimated peak memory of a run on ``shape`` cells (ghost layers included), bytes.
+
+    >>> round(memory_estimate((100, 100, 60)) / 1e9, 3)
+    0.269
+    """
+    ghosted = np.prod([n + 2 for n in shape], dtype=float)
+    return float(ghosted * bytes_per_cell(len(shape)))
+
+
+def magic_odd_rate(omega_even, magic=MAGIC):
+    """Odd TRT relaxation rate for a given even (viscous) rate and magic parameter.
+
+    Lambda = (1/w_e - 1/2)(1/w_o - 1/2).
+
+    >>> round(magic_odd_rate(1.0), 6)
+    1.142857
+    """
+    if not 0.0 < omega_even < 2.0:
+        raise ValueError(f"omega_even must be in (0, 2), got {omega_even}")
+    return 1.0 / (0.5 + magic / (1.0 / omega_even - 0.5))
+
+
+def lattice_viscosity(omega_even):
+    """nu = (1/w - 1/2) / 3 in lattice units (dx^2/dt), c_s^2 = 1/3.
+
+    >>> lattice_viscosity(1.0)
+    0.16666666666666666
+    """
+    return (1.0 / omega_even - 0.5) / 3.0
+
+
+@dataclass(kw_only=True)
+class LBMResult:
+    """Steady periodic Stokes flow from :func:`solve_lbm`, SI units.
+
+    ``permeability`` k = mu U / f (m^2) with ``superficial_velocity`` U (m/s) the
+    flow rate along ``flow_axis`` over the whole box cross-section (= mean of the
+    axial velocity over the box, solids counted as zero); ``voxel_porosity`` the
+    fluid-cell fraction of the box; ``max_velocity`` the largest speed in the fluid
+    (m/s) at ``body_force_density`` f (N/m^3).  Lattice side: ``max_lattice_velocity``
+    (Mach check, < 0.1), ``lattice_force`` (per unit lattice volume, rho = 1),
+    ``omega_even`` / ``omega_odd``, ``lattice_viscosity``, ``mass_drift`` (relative
+    change of the total fluid mass over the run), ``steps``, ``check_interval``,
+    ``steady_change`` (relative change of the flow rate over the last check),
+    ``mlups`` (million cell updates per second over the whole box, time loop only),
+    ``wall_time_s`` (the whole call).  ``velocity`` (SI, shape + (dim,), zero in
+    solids) and ``solid`` (bool, shape) are the fields, kept out of the repr.
+    """
+
+    permeability: float
+    superficial_velocity: float
+    max_velocity: float
+    body_force_density: float
+    viscosity: float
+    density: float
+    flow_axis: int
+    wall: str
+    voxel_size: float
+    shape: tuple
+    lower: tuple
+    voxel_porosity: float
+    n_boundary_links: int
+    omega_even: float
+    omega_odd: float
+    lattice_viscosity: float
+    lattice_force: float
+    max_lattice_velocity: float
+    mass_drift: float
+    steps: int
+    check_interval: int
+    steady_change: float
+    mlups: float
+    wall_time_s: float
+    memory_estimate_bytes: float
+    n_threads: int
+    velocity: np.ndarray = field(repr=False, compare=False)
+    solid: np.ndarray = field(repr=False, compare=False)
+
+    def write_vtk(self, path):
+        """The voxels as hexahedra (quads in 2D) with cell data velocity (m/s, 3
+        components) and solid (0/1), via meshio; ParaView opens the .vtu/.vtk."""
+        write_voxels_vtk(path, self.lower, self.voxel_size, self.velocity, self.solid)
+
+
+def write_voxels_vtk(path, lower, dx, velocity, solid):
+    """Write a voxel field as an unstructured grid of hexahedra/quads (meshio)."""
+    import meshio
+
+    shape = solid.shape
+    dim = len(shape)
+    axes = [lower[k] + dx * np.arange(n + 1) for k, n in enumerate(shape)]
+    grid = np.meshgrid(*axes, indexing="ij")
+    points = np.zeros((grid[0].size, 3))
+    for k in range(dim):
+        points[:, k] = grid[k].ravel()
+    node = np.arange(grid[0].size).reshape(tuple(n + 1 for n in shape))
+    if dim == 3:
+        n0 = node[:-1, :-1, :-1]
+        corners = [n0, node[1:, :-1, :-1], node[1:, 1:, :-1], node[:-1, 1:, :-1],
+                   node[:-1, :-1, 1:], node[1:, :-1, 1:], node[1:, 1:, 1:], node[:-1, 1:, 1:]]
+        cell_type = "hexahedron"
+    else:
+        corners = [node[:-1, :-1], node[1:, :-1], node[1:, 1:], node[:-1, 1:]]
+        cell_type = "quad"
+    cells = np.stack([c.ravel() for c in corners], axis=1)
+    vel = np.zeros((cells.shape[0], 3))
+    vel[:, :dim] = velocity.reshape(-1, dim)
+    meshio.write(path, meshio.Mesh(points, [(cell_type, cells)],
+                                   cell_data={"velocity": [vel],
+                                              "solid": [solid.ravel().astype(np.int8)]}))
+
+
+@lru_cache(maxsize=None)
+def _lb_kernel(dim, n_threads):
+    """The stream-collide kernel, compiled once per (dim, threads) and process.
+
+    Relaxation rates and force are symbols (kernel parameters), and the loop sizes
+    are not fixed, so one compiled kernel serves every box, rate and force."""
+    import sympy as sp
+    from lbmpy import ForceModel, LBMConfig, LBMOptimisation, LBStencil, Method, Stencil
+    from lbmpy.creationfunctions import create_lb_function
+    from pystencils import CreateKernelConfig
+
+    omega_even, omega_odd = sp.symbols("omega_even omega_odd")
+    force = sp.symbols(f"force_0:{dim}")
+    stencil = LBStencil(Stencil.D3Q19 if dim == 3 else Stencil.D2Q9)
+    config = LBMConfig(stencil=stencil, method=Method.TRT,
+                       relaxation_rates=[omega_even, omega_odd], force=force,
+                       force_model=ForceModel.GUO, compressible=False,
+                       field_name="lbm_pdfSrc", temporary_field_name="lbm_pdfTmp")
+    kernel_config = CreateKernelConfig()
+    if n_threads > 1:
+        kernel_config.cpu.openmp.enable = True
+        kernel_config.cpu.openmp.num_threads = n_threads
+    return config, create_lb_function(lbm_config=config, lbm_optimisation=LBMOptimisation(),
+                                      config=kernel_config), omega_even
+
+
+def _make_step(shape, n_threads, kernel_params):
+    from lbmpy.lbstep import LatticeBoltzmannStep
+
+    config, kernel, omega_even = _lb_kernel(len(shape), n_threads)
+    optimization = {"openmp": n_threads} if n_threads > 1 else {}
+    step = LatticeBoltzmannStep(domain_size=tuple(shape), periodicity=True, lbm_kernel=kernel,
+                                lbm_config=config, optimization=optimization,
+                                fixed_loop_sizes=False, kernel_params=kernel_params)
+    return step, omega_even
+
+
+def _box_cells(size, voxel_size):
+    shape = []
+    for length in size:
+        n = round(length / voxel_size)
+        if n < 1 or abs(n * voxel_size - length) > 1e-6 * voxel_size:
+            raise ValueError(f"box length {length} m is not a whole number of voxels "
+                             f"of {voxel_size} m")
+        shape.append(int(n))
+    return tuple(shape)
+
+
+def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
+              body_force_density=1.0, flow_axis=0, wall=DEFAULT_WALL, omega_even=1.0,
+              target_velocity=0.02, tolerance=1e-6, check_interval=None,
+              max_steps=200_000, n_threads=1, max_memory_bytes=DEFAULT_MAX_MEMORY,
+              max_mass_drift=1e-4, permeability_guess=None):
+    """Steady Stokes flow through a periodic box of solids, and its permeability.
+
+    Parameters
+    ----------
+    solids : Solids
+        Spheres (discs in 2D), tube wall, plane walls (:mod:`reference.lbm.geometry`), m.
+    lower, size : sequence of float
+        Lower corner and edge lengths of the periodic box, m (2 or 3 axes); each
+        length a whole number of voxels.
+    voxel_size : float
+        Lattice spacing dx, m.
+    viscosity, density : float
+        mu (Pa s) and rho (kg/m^3); only mu enters the Stokes result, rho only the
+        time step dt = nu_lu dx^2 rho / mu.
+    body_force_density : float
+        f along ``flow_axis`` (0, 1 or 2), N/m^3 (> 0).
+    wall : {"bouzidi", "quadratic", "bounce-back"}
+        No-slip treatment: linear interpolated bounce-back (lbmpy
+        ``NoSlipLinearBouzidi``), quadratic interpolated bounce-back (lbmpy
+        ``QuadraticBounceBack``), both with q from exact geometry, or half-way
+        bounce-back (lbmpy ``NoSlip``, a staircase wall).  Measured on the sphere
+        array c = pi/48 (K = 2.8419), see ``docs/2026-12-17-lbm.md``.
+    omega_even : float
+        Even (viscous) TRT relaxation rate in (0, 2); nu_lu = (1/w - 1/2)/3; the odd
+        rate follows from Lambda = 3/16 (:func:`magic_odd_rate`).
+    target_velocity : float
+        Max lattice speed aimed at when choosing the lattice force (from
+        ``permeability_guess``, or k ~ eps D_h^2 / 32 with the voxel hydraulic
+        diameter D_h).  The run raises :class:`LBMUnstable` above 0.1.
+    tolerance : float
+        Steady when the flow rate changes by less than this (relative) over one
+        check and the geometric extrapolation of the remaining change (from the
+        ratio of the last two changes) is below it too.
+    check_interval : int or None
+        Steps between checks; default half the decay time of the slowest viscous
+        mode, l^2 / (4 pi^2 nu_lu) / 2 with l = min(D_h, box width across the flow)
+        (at least 20), so that a change below tolerance means the flow rate is
+        within ~2 x tolerance of steady.
+    max_steps : int
+        Cap; :class:`LBMNotSteady` when reached before steady state.
+    n_threads : int
+        OpenMP threads of the kernels (lbmpy ``optimization={'openmp': n}``); default
+        1, so that runs in parallel workers do not oversubscribe the cores.
+    max_memory_bytes : float
+        Refuse (ValueError) boxes whose :func:`memory_estimate` exceeds this
+        (default 16e9 bytes); raise it to run larger boxes.
+    max_mass_drift : float
+        Raise :class:`LBMUnstable` if |total fluid mass change| / mass exceeds it.
+    permeability_guess : float or None
+        m^2, only used to pick the lattice force.
+
+    Returns
+    -------
+    LBMResult
+
+    Raises
+    ------
+    LBMUnavailable, LBMNotSteady, LBMUnstable, ValueError
+    """
+    start = time.perf_counter()
+    dim = len(size)
+    if dim not in (2, 3) or len(lower) != dim:
+        raise ValueError("lower and size must both have 2 or 3 entries")
+    if wall not in WALLS:
+        raise ValueError(f"wall must be one of {WALLS}, got {wall!r}")
+    if not 0 <= flow_axis < dim:
+        raise ValueError(f"flow_axis must be in 0..{dim - 1}, got {flow_axis}")
+    if not (viscosity > 0 and density > 0 and body_force_density > 0 and voxel_size > 0):
+        raise ValueError("viscosity, density, body_force_density and voxel_size must be > 0")
+    shape = _box_cells(size, voxel_size)
+    estimate = memory_estimate(shape)
+    if estimate > max_memory_bytes:
+        raise ValueError(
+            f"the lattice of {shape} cells needs about {estimate / 1e9:.1f} GB "
+            f"({bytes_per_cell(dim)} bytes per cell), more than max_memory_bytes = "
+            f"{max_memory_bytes / 1e9:.1f} GB; pass a larger max_memory_bytes= to run it anyway")
+    check_available()
+
+    geometry = voxelise(solids, lower, voxel_size, shape)
+    inner_solid = geometry.inner_solid.copy()
+    fluid = ~inner_solid
+    n_fluid = int(np.count_nonzero(fluid))
+    if n_fluid == 0:
+        raise ValueError("the box holds no fluid cell")
+    porosity = n_fluid / fluid.size
+
+    omega_odd = magic_odd_rate(omega_even)
+    nu_lu = lattice_viscosity(omega_even)
+    d_h = hydraulic_diameter(inner_solid)
+    across = max(n for k, n in enumerate(shape) if k != flow_axis)
+    length = min(d_h, across)
+    if permeability_guess is not None:
+        k_guess = permeability_guess / voxel_size**2
+    else:
+        k_guess = porosity * length**2 / 32.0
+    # the peak speed is a few times the mean interstitial speed k g / (nu eps)
+    g_lu = target_velocity * nu_lu * porosity / (3.0 * k_guess)
+    if check_interval is None:
+        check_interval = max(20, int(math.ceil(0.5 * length**2 / (4 * math.pi**2 * nu_lu))))
+
+    kernel_params = {"omega_even": omega_even, "omega_odd": omega_odd}
+    for k in range(dim):
+        kernel_params[f"force_{k}"] = g_lu if k == flow_axis else 0.0
+    step, omega_symbol = _make_step(shape, n_threads, kernel_params)
+
+    from lbmpy.boundaries import NoSlip, NoSlipLinearBouzidi, QuadraticBounceBack
+
+    def init_q(boundary_data):
+        index = boundary_data.index_array
+        cells = np.stack([index[a] for a in "xyz"[:dim]], axis=1)
+        index["q"] = link_wall_distances(geometry, cells, index["dir"],
+                                         np.array(step.method.stencil))
+
+    if wall == "quadratic" and abs(omega_even - 1.0) < 0.05:
+        # lbmpy's QuadraticBounceBack recovers the pre-collision PDF by inverting a
+        # BGK collision, dividing by 1 - omega: singular at omega = 1
+        raise ValueError("wall='quadratic' needs omega_even away from 1 (|omega - 1| >= 0.05)")
+    if wall == "bouzidi":
+        boundary = NoSlipLinearBouzidi(init_wall_distance=init_q)
+    elif wall == "quadratic":
+        # its BGK reconstruction of the pre-collision PDF uses the viscous rate
+        boundary = QuadraticBounceBack(omega_symbol, init_wall_distance=init_q)
+    else:
+        boundary = NoSlip()
+    ghosted_solid = geometry.solid
+
+    def mask(*coordinates):
+        if coordinates[0].shape != ghosted_solid.shape:
+            raise RuntimeError(f"lbmpy passed a {coordinates[0].shape} block, expected "
+                               f"{ghosted_solid.shape}")
+        return ghosted_solid
+
+    step.boundary_handling.set_boundary(boundary, mask_callback=mask)
+    dh = step.data_handling
+
+    stencil = np.array(step.method.stencil, dtype=float)
+    force_lu = np.array([kernel_params[f"force_{k}"] for k in range(dim)])
+
+    background = 1.0 if step.method.conserved_quantity_computation.zero_centered_pdfs else 0.0
+
+    def fields():
+        # Moments from the PDFs themselves rather than lbmpy's velocity getter: between
+        # time steps the source field holds post-collision PDFs, whose momentum is the
+        # pre-collision one plus the whole Guo force F, so the physical velocity
+        # (momentum + F/2, incompressible: rho_0 = 1) is the post-collision momentum
+        # minus F/2.  The getter adds +F/2 to it, which was measured here as a uniform
+        # offset of exactly F in plane Poiseuille flow.
+        pdfs = np.asarray(dh.gather_array(step.pdf_array_name, ghost_layers=False))
+        rho = pdfs.sum(axis=-1) + background  # zero-centred PDFs store f - w
+        u = pdfs @ stencil - 0.5 * force_lu
+        return u.reshape(shape + (dim,)), rho.reshape(shape)
+
+    steps = 0
+    loop_time = 0.0
+    history = []
+    change = math.inf
+    while True:
+        t0 = time.perf_counter()
+        step.run(check_interval)
+        loop_time += time.perf_counter() - t0
+        steps += check_interval
+        u, rho = fields()
+        flow = float(u[..., flow_axis][fluid].sum())
+        if not math.isfinite(flow):
+            raise LBMUnstable(f"non-finite velocity after {steps} steps")
+        speed_max = float(np.sqrt((u[fluid]**2).sum(axis=1)).max())
+        if speed_max > 0.1:
+            raise LBMUnstable(f"max lattice speed {speed_max:.3g} > 0.1 after {steps} steps "
+                              f"(Mach limit); lower target_velocity or give a smaller "
+                              f"permeability_guess")
+        history.append(flow)
+        if len(history) >= 3:
+            change = abs(history[-1] - history[-2]) / abs(history[-1])
+            previous = abs(history[-2] - history[-3])
+            ratio = min(abs(history[-1] - history[-2]) / previous, 0.99) if previous > 0 else 0.0
+            if change < tolerance and change * ratio / (1.0 - ratio) < tolerance:
+                break
+        if steps >= max_steps:
+            raise LBMNotSteady(
+                f"flow rate still changing by {change:.2e} per {check_interval} steps after "
+                f"{steps} steps (tolerance {tolerance:g}); raise max_steps")
+
+    mass_drift = float(rho[fluid].sum() / n_fluid - 1.0)
+    if abs(mass_drift) > max_mass_drift:
+        raise LBMUnstable(f"total fluid mass changed by {mass_drift:.2e} (relative), "
+                          f"more than max_mass_drift = {max_mass_drift:g}")
+    u = np.where(fluid[..., None], u, 0.0)
+    superficial_lu = float(u[..., flow_axis].sum()) / fluid.size
+    k_lu = nu_lu * superficial_lu / g_lu
+    permeability = k_lu * voxel_size**2
+    # u_SI / u_lu: the same Stokes flow at f / mu instead of g_lu / nu_lu, dx^2 per dx
+    scale = voxel_size**2 * (body_force_density / viscosity) * nu_lu / g_lu
+    return LBMResult(
+        permeability=permeability,
+        superficial_velocity=permeability * body_force_density / viscosity,
+        max_velocity=speed_max * scale, body_force_density=float(body_force_density),
+        viscosity=float(viscosity), density=float(density), flow_axis=int(flow_axis),
+        wall=wall, voxel_size=float(voxel_size), shape=shape,
+        lower=tuple(float(v) for v in lower), voxel_porosity=porosity,
+        n_boundary_links=count_boundary_links(geometry.solid, np.array(step.method.stencil)), omega_even=float(omega_even),
+        omega_odd=float(omega_odd), lattice_viscosity=nu_lu, lattice_force=g_lu,
+        max_lattice_velocity=speed_max, mass_drift=mass_drift, steps=steps,
+        check_interval=int(check_interval), steady_change=change,
+        mlups=fluid.size * steps / loop_time / 1e6,
+        wall_time_s=time.perf_counter() - start, memory_estimate_bytes=estimate,
+        n_threads=int(n_threads), velocity=u * scale, solid=inner_solid)
+
+
+__all__ = ["LBMResult", "LBMUnavailable", "LBMNotSteady", "LBMUnstable", "Solids",
+           "solve_lbm", "memory_estimate", "bytes_per_cell", "check_available",
+           "magic_odd_rate", "lattice_viscosity", "MAGIC", "WALLS", "DEFAULT_WALL"]
