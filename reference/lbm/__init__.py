@@ -13,3 +13,9 @@ from .solver import (DEFAULT_WALL, LBMNotSteady, LBMResult, LBMUnavailable, LBMU
 
 __all__ = ["Solids", "DEFAULT_WALL", "LBMNotSteady", "LBMResult", "LBMUnavailable",
            "LBMUnstable", "bytes_per_cell", "check_available", "memory_estimate", "solve_lbm"]
+
+from .cases import (LBMArrayResult, LBMChannelResult, LBMPackedTubeResult, lbm_cylinder_array,
+                    lbm_duct, lbm_packed_tube, lbm_pipe, lbm_plane_channel, lbm_sphere_array)
+
+__all__ += ["LBMArrayResult", "LBMChannelResult", "LBMPackedTubeResult", "lbm_cylinder_array",
+            "lbm_duct", "lbm_packed_tube", "lbm_pipe", "lbm_plane_channel", "lbm_sphere_array"]

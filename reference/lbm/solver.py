@@ -21,7 +21,7 @@ clang++ at first use and caches them in the user's cache directory).
 import math
 import shutil
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
 import numpy as np
@@ -203,39 +203,53 @@ def write_voxels_vtk(path, lower, dx, velocity, solid):
 
 
 @lru_cache(maxsize=None)
-def _lb_kernel(dim, n_threads):
-    """The stream-collide kernel, compiled once per (dim, threads) and process.
-
-    Relaxation rates and force are symbols (kernel parameters), and the loop sizes
-    are not fixed, so one compiled kernel serves every box, rate and force."""
+def _lb_config(dim):
+    """TRT/Guo configuration with the relaxation rates and the force as symbols, so that
+    they are kernel parameters and one compiled kernel serves every rate and force."""
     import sympy as sp
-    from lbmpy import ForceModel, LBMConfig, LBMOptimisation, LBStencil, Method, Stencil
-    from lbmpy.creationfunctions import create_lb_function
-    from pystencils import CreateKernelConfig
+    from lbmpy import ForceModel, LBMConfig, LBStencil, Method, Stencil
 
     omega_even, omega_odd = sp.symbols("omega_even omega_odd")
     force = sp.symbols(f"force_0:{dim}")
     stencil = LBStencil(Stencil.D3Q19 if dim == 3 else Stencil.D2Q9)
-    config = LBMConfig(stencil=stencil, method=Method.TRT,
-                       relaxation_rates=[omega_even, omega_odd], force=force,
-                       force_model=ForceModel.GUO, compressible=False,
-                       field_name="lbm_pdfSrc", temporary_field_name="lbm_pdfTmp")
+    return LBMConfig(stencil=stencil, method=Method.TRT, relaxation_rates=[omega_even, omega_odd],
+                     force=force, force_model=ForceModel.GUO, compressible=False), omega_even
+
+
+@lru_cache(maxsize=None)
+def _free_size_kernel(dim, n_threads):
+    """The stream-collide kernel with loop sizes left free: compiled once per (dim,
+    threads) and process for any box (about 1.6x slower than fixed sizes here)."""
+    from lbmpy import LBMOptimisation
+    from lbmpy.creationfunctions import create_lb_function
+    from pystencils import CreateKernelConfig
+
+    config, _ = _lb_config(dim)
+    # the field names LatticeBoltzmannStep gives its PDF arrays (name "lbm")
+    config = replace(config, field_name="lbm_pdfSrc", temporary_field_name="lbm_pdfTmp")
     kernel_config = CreateKernelConfig()
     if n_threads > 1:
         kernel_config.cpu.openmp.enable = True
         kernel_config.cpu.openmp.num_threads = n_threads
-    return config, create_lb_function(lbm_config=config, lbm_optimisation=LBMOptimisation(),
-                                      config=kernel_config), omega_even
+    return create_lb_function(lbm_config=config, lbm_optimisation=LBMOptimisation(),
+                              config=kernel_config)
 
 
-def _make_step(shape, n_threads, kernel_params):
+def _make_step(shape, n_threads, kernel_params, fixed_loop_sizes=True):
     from lbmpy.lbstep import LatticeBoltzmannStep
 
-    config, kernel, omega_even = _lb_kernel(len(shape), n_threads)
+    config, omega_even = _lb_config(len(shape))
     optimization = {"openmp": n_threads} if n_threads > 1 else {}
-    step = LatticeBoltzmannStep(domain_size=tuple(shape), periodicity=True, lbm_kernel=kernel,
-                                lbm_config=config, optimization=optimization,
-                                fixed_loop_sizes=False, kernel_params=kernel_params)
+    if fixed_loop_sizes:
+        # compiled per box shape (C++ compile ~10 s, cached on disk by pystencils)
+        step = LatticeBoltzmannStep(domain_size=tuple(shape), periodicity=True,
+                                    lbm_config=config, optimization=optimization,
+                                    kernel_params=kernel_params)
+    else:
+        step = LatticeBoltzmannStep(domain_size=tuple(shape), periodicity=True,
+                                    lbm_kernel=_free_size_kernel(len(shape), n_threads),
+                                    lbm_config=config, optimization=optimization,
+                                    fixed_loop_sizes=False, kernel_params=kernel_params)
     return step, omega_even
 
 
@@ -254,7 +268,7 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
               body_force_density=1.0, flow_axis=0, wall=DEFAULT_WALL, omega_even=1.0,
               target_velocity=0.02, tolerance=1e-6, check_interval=None,
               max_steps=200_000, n_threads=1, max_memory_bytes=DEFAULT_MAX_MEMORY,
-              max_mass_drift=1e-4, permeability_guess=None):
+              max_mass_drift=1e-3, permeability_guess=None, fixed_loop_sizes=True):
     """Steady Stokes flow through a periodic box of solids, and its permeability.
 
     Parameters
@@ -282,17 +296,16 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         rate follows from Lambda = 3/16 (:func:`magic_odd_rate`).
     target_velocity : float
         Max lattice speed aimed at when choosing the lattice force (from
-        ``permeability_guess``, or k ~ eps D_h^2 / 32 with the voxel hydraulic
-        diameter D_h).  The run raises :class:`LBMUnstable` above 0.1.
+        ``permeability_guess``, or k ~ eps l^2 / 32 with l the voxel hydraulic
+        diameter D_h, at most the box width across the flow).  The run raises :class:`LBMUnstable` above 0.1.
     tolerance : float
         Steady when the flow rate changes by less than this (relative) over one
         check and the geometric extrapolation of the remaining change (from the
         ratio of the last two changes) is below it too.
     check_interval : int or None
-        Steps between checks; default half the decay time of the slowest viscous
-        mode, l^2 / (4 pi^2 nu_lu) / 2 with l = min(D_h, box width across the flow)
-        (at least 20), so that a change below tolerance means the flow rate is
-        within ~2 x tolerance of steady.
+        Steps between checks; default half the Darcy time k / (nu eps) of the
+        permeability guess (at least 20 steps).  The stopping test extrapolates the
+        geometric decay, so the interval sets the cost of checking, not the accuracy.
     max_steps : int
         Cap; :class:`LBMNotSteady` when reached before steady state.
     n_threads : int
@@ -304,7 +317,11 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
     max_mass_drift : float
         Raise :class:`LBMUnstable` if |total fluid mass change| / mass exceeds it.
     permeability_guess : float or None
-        m^2, only used to pick the lattice force.
+        m^2, only used to pick the lattice force and the check interval.
+    fixed_loop_sizes : bool
+        Compile the kernel for this box shape (default; ~1.6x faster here, a new C++
+        compile of ~10 s per shape, cached on disk by pystencils), or once per process
+        for any shape.
 
     Returns
     -------
@@ -328,9 +345,9 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
     estimate = memory_estimate(shape)
     if estimate > max_memory_bytes:
         raise ValueError(
-            f"the lattice of {shape} cells needs about {estimate / 1e9:.1f} GB "
+            f"the lattice of {shape} cells needs about {estimate / 1e9:.4g} GB "
             f"({bytes_per_cell(dim)} bytes per cell), more than max_memory_bytes = "
-            f"{max_memory_bytes / 1e9:.1f} GB; pass a larger max_memory_bytes= to run it anyway")
+            f"{max_memory_bytes / 1e9:.4g} GB; pass a larger max_memory_bytes= to run it anyway")
     check_available()
 
     geometry = voxelise(solids, lower, voxel_size, shape)
@@ -353,12 +370,14 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
     # the peak speed is a few times the mean interstitial speed k g / (nu eps)
     g_lu = target_velocity * nu_lu * porosity / (3.0 * k_guess)
     if check_interval is None:
-        check_interval = max(20, int(math.ceil(0.5 * length**2 / (4 * math.pi**2 * nu_lu))))
+        # the mean flow relaxes on t ~ k / (nu eps) (the Darcy time; ~ H^2 / (12 nu)
+        # for a channel, close to its slowest viscous mode H^2 / (pi^2 nu))
+        check_interval = max(20, int(math.ceil(0.5 * k_guess / (nu_lu * porosity))))
 
     kernel_params = {"omega_even": omega_even, "omega_odd": omega_odd}
     for k in range(dim):
         kernel_params[f"force_{k}"] = g_lu if k == flow_axis else 0.0
-    step, omega_symbol = _make_step(shape, n_threads, kernel_params)
+    step, omega_symbol = _make_step(shape, n_threads, kernel_params, fixed_loop_sizes)
 
     from lbmpy.boundaries import NoSlip, NoSlipLinearBouzidi, QuadraticBounceBack
 

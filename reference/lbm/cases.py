@@ -1,0 +1,253 @@
+"""The reference cases on the lattice: arrays, channels and a packed tube.
+
+Each ``lbm_*`` function builds the geometry of its counterpart in
+:mod:`reference.cases` / :mod:`reference.bed` as a :class:`~reference.lbm.geometry.Solids`
+in a periodic box, calls :func:`~reference.lbm.solver.solve_lbm`, and returns a
+result dataclass of SI numbers with the full :class:`~reference.lbm.solver.LBMResult`
+in ``lbm`` (fields, lattice diagnostics, ``write_vtk``).  Keyword arguments not
+named here (``wall``, ``omega_even``, ``tolerance``, ``n_threads``,
+``max_memory_bytes``, ...) go to :func:`solve_lbm`.
+
+Force balance of a periodic cell (as in :mod:`reference.cases`): drag per solid
+F = f V_cell, so K = f L^3 / (6 pi mu a U) = L^3 / (6 pi a k) for the sphere array
+and F / (mu U) = f L^2 / (mu U) = L^2 / k for the cylinder array, with U the
+superficial velocity over the whole cell face and k = mu U / f.
+"""
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import analytic
+from .geometry import Solids
+from .solver import LBMResult, solve_lbm
+
+
+def _whole_cells(length, dx, name):
+    n = round(length / dx)
+    if n < 1 or abs(n * dx - length) > 1e-6 * dx:
+        raise ValueError(f"{name} = {length} m is not a whole number of voxels of {dx} m")
+    return n
+
+
+@dataclass(kw_only=True)
+class LBMArrayResult:
+    """A periodic array cell on the lattice (flow along x), SI units.
+
+    ``voxels_per_diameter`` is the one used, d / dx (the cell holds a whole number
+    of voxels, so it differs slightly from the one asked for unless L / d times it
+    is whole).  ``drag`` is K (spheres) or F / (mu U) (cylinders).
+    """
+
+    solid_fraction: float
+    cell_length: float
+    radius: float
+    voxels_per_diameter: float
+    permeability: float
+    superficial_velocity: float
+    drag: float
+    lbm: LBMResult = field(repr=False)
+
+
+def _array(dim, solid_fraction, voxels_per_diameter, viscosity, body_force_density,
+           cell_length, **solver_options):
+    if dim == 3:
+        if not 0.0 < solid_fraction < math.pi / 6.0:
+            raise ValueError(f"solid_fraction must be in (0, pi/6), got {solid_fraction}")
+        radius = cell_length * (3.0 * solid_fraction / (4.0 * math.pi)) ** (1.0 / 3.0)
+    else:
+        if not 0.0 < solid_fraction < math.pi / 4.0:
+            raise ValueError(f"solid_fraction must be in (0, pi/4), got {solid_fraction}")
+        radius = cell_length * math.sqrt(solid_fraction / math.pi)
+    n = max(1, round(voxels_per_diameter * cell_length / (2.0 * radius)))
+    dx = cell_length / n
+    # centred in the cell, so that the voxel solid has the cell's symmetries
+    solids = Solids(centres=np.full((1, dim), 0.5 * cell_length), radii=[radius])
+    result = solve_lbm(solids, (0.0,) * dim, (cell_length,) * dim, dx, viscosity=viscosity,
+                       body_force_density=body_force_density, flow_axis=0, **solver_options)
+    k = result.permeability
+    drag = (cell_length**3 / (6.0 * math.pi * radius * k) if dim == 3
+            else cell_length**2 / k)
+    return LBMArrayResult(solid_fraction=float(solid_fraction), cell_length=float(cell_length),
+                          radius=radius, voxels_per_diameter=2.0 * radius / dx,
+                          permeability=k, superficial_velocity=result.superficial_velocity,
+                          drag=drag, lbm=result)
+
+
+def lbm_sphere_array(solid_fraction, voxels_per_diameter, viscosity=1e-3,
+                     body_force_density=1.0, cell_length=200e-6, **solver_options):
+    """Simple cubic array of spheres on D3Q19: K = f L^3 / (6 pi mu a U).
+
+    ``solid_fraction`` c in (0, pi/6); the cell of edge ``cell_length`` L (m) has
+    round(voxels_per_diameter L / d) voxels along each axis, the sphere at its centre.
+    Compare ``drag`` with :func:`reference.analytic.sphere_array_drag_zick_homsy`
+    (2.8419 at c = pi/48).  Measured convergence: ``docs/2026-12-17-lbm.md``.
+    """
+    return _array(3, solid_fraction, voxels_per_diameter, viscosity, body_force_density,
+                  cell_length, **solver_options)
+
+
+def lbm_cylinder_array(solid_fraction, voxels_per_diameter, viscosity=1e-3,
+                       body_force_density=1.0, cell_length=200e-6, **solver_options):
+    """Square array of cylinders on D2Q9 (flow across, along x): F/(mu U) = f L^2/(mu U).
+
+    ``solid_fraction`` c = pi a^2 / L^2 in (0, pi/4).  Compare ``drag`` with
+    :func:`reference.analytic.cylinder_array_drag_sangani_acrivos`.
+    """
+    return _array(2, solid_fraction, voxels_per_diameter, viscosity, body_force_density,
+                  cell_length, **solver_options)
+
+
+@dataclass(kw_only=True)
+class LBMChannelResult:
+    """Fully developed flow along x in a channel, duct or pipe on the lattice, SI.
+
+    ``flow_rate`` m^3/s (m^2/s per unit depth for the plane channel), from the sum of
+    the cell velocities times the cell area (a midpoint rule: for the exactly
+    parabolic nodal profile of half-way bounce-back it still errs by h^2 / (2 H^2));
+    ``flow_rate_error`` = Q / Q_exact - 1.
+    """
+
+    geometry_name: str
+    voxels_across: int
+    flow_rate: float
+    flow_rate_exact: float
+    flow_rate_error: float
+    max_velocity: float
+    max_velocity_exact: float
+    lbm: LBMResult = field(repr=False)
+
+
+def _channel(name, solids, lower, size, dx, n, q_exact, u_exact, viscosity,
+             body_force_density, **solver_options):
+    result = solve_lbm(solids, lower, size, dx, viscosity=viscosity,
+                       body_force_density=body_force_density, flow_axis=0, **solver_options)
+    flow_rate = result.superficial_velocity * float(np.prod(size[1:]))
+    return LBMChannelResult(geometry_name=name, voxels_across=int(n), flow_rate=flow_rate,
+                            flow_rate_exact=float(q_exact),
+                            flow_rate_error=flow_rate / q_exact - 1.0,
+                            max_velocity=result.max_velocity,
+                            max_velocity_exact=float(u_exact), lbm=result)
+
+
+def lbm_plane_channel(height, voxels_across, viscosity=1e-3, body_force_density=1.0,
+                      wall_offset=0.0, **solver_options):
+    """Plane Poiseuille flow on D2Q9: walls at y = 0 and H, periodic along x.
+
+    H / dx = ``voxels_across`` fluid cells.  ``wall_offset`` in [0, 1): how far (in
+    cells) the cell centres sit off the half-way position between the walls (0: the
+    walls lie half-way between the last fluid and the first solid node, where
+    half-way bounce-back with TRT 3/16 reproduces the parabola at the nodes).
+    Exact: Q = f H^3 / (12 mu), u_max = f H^2 / (8 mu).
+    """
+    if not 0.0 <= wall_offset < 1.0:
+        raise ValueError(f"wall_offset must be in [0, 1), got {wall_offset}")
+    dx = height / voxels_across
+    # one solid layer below and one (or two, with an offset) above
+    lower = (0.0, -(1.0 + wall_offset) * dx)
+    size = (2 * dx, (voxels_across + (2 if wall_offset == 0.0 else 3)) * dx)
+    ratio = body_force_density / viscosity
+    return _channel("plane_channel", Solids(slabs=((1, 0.0, height),)), lower, size, dx,
+                    voxels_across, ratio * height**3 / 12.0, ratio * height**2 / 8.0,
+                    viscosity, body_force_density, **solver_options)
+
+
+def lbm_duct(half_width_y, half_width_z, voxels_across, viscosity=1e-3,
+             body_force_density=1.0, **solver_options):
+    """Rectangular duct -a < y < a, -b < z < b on D3Q19, periodic along x.
+
+    dx = 2 min(a, b) / ``voxels_across``; 2 max(a, b) must be a whole number of
+    voxels.  Exact: :func:`reference.analytic.duct_flow_rate`.
+    """
+    a, b = half_width_y, half_width_z
+    dx = 2.0 * min(a, b) / voxels_across
+    ny, nz = _whole_cells(2 * a, dx, "2 a"), _whole_cells(2 * b, dx, "2 b")
+    lower = (0.0, -a - dx, -b - dx)
+    size = (2 * dx, (ny + 2) * dx, (nz + 2) * dx)
+    solids = Solids(slabs=((1, -a, a), (2, -b, b)))
+    return _channel("rectangular_duct", solids, lower, size, dx, voxels_across,
+                    analytic.duct_flow_rate(a, b, body_force_density, viscosity),
+                    float(analytic.duct_velocity(0.0, 0.0, a, b, body_force_density, viscosity)),
+                    viscosity, body_force_density, **solver_options)
+
+
+def lbm_pipe(radius, voxels_across, viscosity=1e-3, body_force_density=1.0,
+             **solver_options):
+    """Hagen-Poiseuille flow in a pipe of radius R along x on D3Q19.
+
+    dx = 2 R / ``voxels_across``; the axis through the centre of the (voxels_across
+    + 2)^2 cross-section.  Exact: Q = pi f R^4 / (8 mu).
+    """
+    dx = 2.0 * radius / voxels_across
+    n = voxels_across + 2
+    lower = (0.0, -0.5 * n * dx, -0.5 * n * dx)
+    size = (2 * dx, n * dx, n * dx)
+    solids = Solids(tube_radius=radius, tube_axis=0, tube_centre=(0.0, 0.0))
+    return _channel("circular_pipe", solids, lower, size, dx, voxels_across,
+                    analytic.pipe_flow_rate(radius, body_force_density, viscosity),
+                    body_force_density * radius**2 / (4.0 * viscosity),
+                    viscosity, body_force_density, **solver_options)
+
+
+@dataclass(kw_only=True)
+class LBMPackedTubeResult:
+    """A periodic slice of a packed tube (axis z at x = y = 0) on the lattice, SI.
+
+    ``superficial_velocity`` and ``permeability`` = mu U / f use the tube's cross-
+    section pi R^2 (as :class:`reference.bed.PackedTubeResult`); ``voxel_porosity``
+    is the fluid fraction of the cells whose centres lie inside the tube (the
+    spheres are not shrunk; the exact porosity is the caller's).
+    ``voxels_per_diameter`` = d_p / dx as used (dx = L / round(L / (d_p / n))).
+    """
+
+    tube_radius: float
+    length: float
+    n_spheres: int
+    particle_diameter: float
+    voxels_per_diameter: float
+    viscosity: float
+    body_force_density: float
+    superficial_velocity: float
+    permeability: float
+    voxel_porosity: float
+    lbm: LBMResult = field(repr=False)
+
+
+def lbm_packed_tube(tube_radius, length, centres, radii, voxels_per_diameter,
+                    viscosity=1e-3, body_force_density=1.0, **solver_options):
+    """Permeability of a periodic slice of a packed tube on D3Q19 (flow along +z).
+
+    Same geometry convention as :func:`reference.bed.solve_packed_tube`: tube radius
+    R and period L along z (m), sphere ``centres`` (n, 3) with the axis at x = y = 0
+    and 0 <= z < L, ``radii`` (n,) (m, not shrunk: touching spheres are fine on a
+    lattice, the contacts just close).  The box spans |x|, |y| <= R plus at least
+    one solid layer; the spheres' periodic images along z are included.
+    """
+    centres = np.asarray(centres, dtype=float)
+    radii = np.broadcast_to(np.asarray(radii, dtype=float), (len(centres),))
+    d_p = float(2.0 * np.mean(radii))
+    nz = max(1, round(length * voxels_per_diameter / d_p))
+    dx = length / nz
+    n_across = int(math.ceil(2.0 * tube_radius / dx)) + 2
+    half = 0.5 * n_across * dx
+    lower = (-half, -half, 0.0)
+    size = (n_across * dx, n_across * dx, length)
+    solids = Solids(centres=centres, radii=radii, tube_radius=tube_radius, tube_axis=2,
+                    tube_centre=(0.0, 0.0))
+    result = solve_lbm(solids, lower, size, dx, viscosity=viscosity,
+                       body_force_density=body_force_density, flow_axis=2, **solver_options)
+    box_area = size[0] * size[1]
+    tube_area = math.pi * tube_radius**2
+    superficial = result.superficial_velocity * box_area / tube_area
+    axis_x = lower[0] + (np.arange(n_across) + 0.5) * dx
+    in_tube = (axis_x[:, None]**2 + axis_x[None, :]**2 < tube_radius**2)
+    fluid = ~result.solid
+    porosity = float(np.count_nonzero(fluid & in_tube[:, :, None])
+                     / (np.count_nonzero(in_tube) * nz))
+    return LBMPackedTubeResult(
+        tube_radius=float(tube_radius), length=float(length), n_spheres=len(centres),
+        particle_diameter=d_p, voxels_per_diameter=d_p / dx, viscosity=float(viscosity),
+        body_force_density=float(body_force_density), superficial_velocity=superficial,
+        permeability=viscosity * superficial / body_force_density, voxel_porosity=porosity,
+        lbm=result)
