@@ -118,8 +118,8 @@ def test_memory_refusal():
     # is 419.5 GB; refused before anything is allocated or imported
     with pytest.raises(ValueError, match=r"419\.5 GB.*max_memory_bytes="):
         solve_lbm(Solids(), (0.0,) * 3, (1e-3,) * 3, 1e-6)
-    # the limit is the caller's: a 10^3 box (12^3 x 417 B = 0.72 MB) under 0.5 MB
-    with pytest.raises(ValueError, match=r"0\.0 GB"):
+    # the limit is the caller's: a 10^3 box (12^3 x 417 B = 0.7206 MB) under 0.5 MB
+    with pytest.raises(ValueError, match=r"0\.0007206 GB"):
         solve_lbm(Solids(), (0.0,) * 3, (1e-5,) * 3, 1e-6, max_memory_bytes=5e5)
 
 
