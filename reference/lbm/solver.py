@@ -130,7 +130,8 @@ class LBMResult:
     axial velocity over the box, solids counted as zero); ``voxel_porosity`` the
     fluid-cell fraction of the box; ``max_velocity`` the largest speed in the fluid
     (m/s) at ``body_force_density`` f (N/m^3).  Lattice side: ``max_lattice_velocity``
-    (Mach check, < 0.1), ``lattice_force`` (per unit lattice volume, rho = 1),
+    (Mach check, < 0.1), ``reynolds_number`` (max speed x l / nu with l the voxel
+    hydraulic diameter, at most the box width across the flow), ``lattice_force`` (per unit lattice volume, rho = 1),
     ``omega_even`` / ``omega_odd``, ``lattice_viscosity``, ``mass_drift`` (relative
     change of the total fluid mass over the run), ``steps``, ``check_interval``,
     ``steady_change`` (relative change of the flow rate over the last check),
@@ -157,6 +158,7 @@ class LBMResult:
     lattice_viscosity: float
     lattice_force: float
     max_lattice_velocity: float
+    reynolds_number: float
     mass_drift: float
     steps: int
     check_interval: int
@@ -266,7 +268,7 @@ def _box_cells(size, voxel_size):
 
 def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
               body_force_density=1.0, flow_axis=0, wall=DEFAULT_WALL, omega_even=1.0,
-              target_velocity=0.02, tolerance=1e-6, check_interval=None,
+              target_velocity=0.02, max_reynolds=0.05, tolerance=1e-6, check_interval=None,
               max_steps=200_000, n_threads=1, max_memory_bytes=DEFAULT_MAX_MEMORY,
               max_mass_drift=1e-3, permeability_guess=None, fixed_loop_sizes=True):
     """Steady Stokes flow through a periodic box of solids, and its permeability.
@@ -298,6 +300,11 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         Max lattice speed aimed at when choosing the lattice force (from
         ``permeability_guess``, or k ~ eps l^2 / 32 with l the voxel hydraulic
         diameter D_h, at most the box width across the flow).  The run raises :class:`LBMUnstable` above 0.1.
+    max_reynolds : float
+        Cap on the lattice Reynolds number u_max l / nu_lu aimed at (l as above), so
+        that the flow is creeping (default 0.05: the inertial change of the drag,
+        O(Re^2) in a symmetric array, is then ~1e-5 or less).  The result reports
+        ``reynolds_number`` = max speed x l / nu.
     tolerance : float
         Steady when the flow rate changes by less than this (relative) over one
         check and the geometric extrapolation of the remaining change (from the
@@ -367,8 +374,12 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         k_guess = permeability_guess / voxel_size**2
     else:
         k_guess = porosity * length**2 / 32.0
+    # creeping flow needs a small Reynolds number as well as a small Mach number:
+    # the equilibrium keeps the u^2 (inertial) terms, which at u_max l / nu ~ 1 moved
+    # the sphere array's K by 0.2-0.4 % here
+    u_aim = min(target_velocity, max_reynolds * nu_lu / length)
     # the peak speed is a few times the mean interstitial speed k g / (nu eps)
-    g_lu = target_velocity * nu_lu * porosity / (3.0 * k_guess)
+    g_lu = u_aim * nu_lu * porosity / (3.0 * k_guess)
     if check_interval is None:
         # the mean flow relaxes on t ~ k / (nu eps) (the Darcy time; ~ H^2 / (12 nu)
         # for a channel, close to its slowest viscous mode H^2 / (pi^2 nu))
@@ -475,7 +486,8 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         lower=tuple(float(v) for v in lower), voxel_porosity=porosity,
         n_boundary_links=count_boundary_links(geometry.solid, np.array(step.method.stencil)), omega_even=float(omega_even),
         omega_odd=float(omega_odd), lattice_viscosity=nu_lu, lattice_force=g_lu,
-        max_lattice_velocity=speed_max, mass_drift=mass_drift, steps=steps,
+        max_lattice_velocity=speed_max, reynolds_number=speed_max * length / nu_lu,
+        mass_drift=mass_drift, steps=steps,
         check_interval=int(check_interval), steady_change=change,
         mlups=fluid.size * steps / loop_time / 1e6,
         wall_time_s=time.perf_counter() - start, memory_estimate_bytes=estimate,
