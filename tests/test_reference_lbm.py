@@ -147,3 +147,101 @@ def _require_lbm():
         check_available()
     except LBMUnavailable as error:
         pytest.skip(str(error))
+
+
+# ---- the solver (lbmpy).  fixed_loop_sizes=False: one compiled kernel per dimension
+# serves every box of this file (two C++ compiles when pystencils' cache is cold).
+FREE = dict(fixed_loop_sizes=False)
+HEIGHT = 100e-6  # channel height, m
+C_SEED = math.pi / 48  # the seed's sphere cell, d / L = 1/2
+K_ZICK_HOMSY = 2.8419
+
+
+def test_plane_channel_half_way_walls_are_exact_at_the_nodes():
+    _require_lbm()
+    from reference.lbm import lbm_plane_channel
+
+    n = 8
+    result = lbm_plane_channel(HEIGHT, n, wall="bounce-back", tolerance=1e-8, **FREE)
+    lbm = result.lbm
+    dx = lbm.voxel_size
+    y = lbm.lower[1] + (np.arange(lbm.shape[1]) + 0.5) * dx
+    fluid = (y > 0) & (y < HEIGHT)
+    exact = 1.0 / (2 * 1e-3) * y[fluid] * (HEIGHT - y[fluid])  # f / (2 mu) y (H - y)
+    u = lbm.velocity[0, fluid, 0]
+    # TRT with Lambda = 3/16 puts the bounce-back wall exactly half-way (Ginzburg &
+    # d'Humieres 2003): the nodes are exact up to the steady-state tolerance.  (Before
+    # the velocity was computed from the PDFs, lbmpy's getter gave +0.5 % here.)
+    assert np.abs(u / exact - 1.0).max() < 1e-6
+    # the flow rate is a midpoint sum of the exact nodal parabola: Q_h / Q - 1 = 1/(2 n^2)
+    assert result.flow_rate_error == pytest.approx(1.0 / (2 * n * n), rel=1e-5)
+    assert lbm.velocity[0, ~fluid].max() == 0.0
+    assert abs(lbm.mass_drift) < 1e-12  # bounce-back conserves mass exactly
+    assert lbm.max_lattice_velocity < 0.1 and lbm.reynolds_number < 0.06
+
+
+def test_plane_channel_interpolated_wall_is_second_order():
+    _require_lbm()
+    from reference.lbm import lbm_plane_channel
+
+    # walls 0.3 cells off the half-way position, linear Bouzidi: flow-rate errors
+    # measured 9.31e-2, 2.12e-2, 5.03e-3, 1.22e-3 at n = 4, 8, 16, 32 (observed orders
+    # 2.14, 2.07, 2.04).  A wrong q (e.g. 1 - q) moves the wall by O(h): order ~1.
+    errors = [lbm_plane_channel(HEIGHT, n, wall="bouzidi", wall_offset=0.3, **FREE)
+              .flow_rate_error for n in (8, 16)]
+    order = math.log2(errors[0] / errors[1])
+    assert 1.8 < order < 2.3, (errors, order)
+
+
+def test_sphere_array_drag():
+    _require_lbm()
+    from reference.lbm import lbm_sphere_array
+
+    result = lbm_sphere_array(C_SEED, 8, **FREE)
+    error = result.drag / K_ZICK_HOMSY - 1.0
+    # Bouzidi (the default) at d = 8 voxels: -1.7 %, falling to ... (see the module
+    # docstring / docs): within 2.5 % at this resolution
+    assert abs(error) < 0.025, error
+    assert result.voxels_per_diameter == pytest.approx(8.0)
+    lbm = result.lbm
+    # interpolated walls do not conserve mass exactly: measured -7.4e-9 over the run
+    assert abs(lbm.mass_drift) < 1e-6
+    # Darcy: k = mu U / f, U the mean axial velocity over the whole cell
+    assert lbm.velocity[..., 0].mean() == pytest.approx(lbm.superficial_velocity, rel=1e-12)
+    assert lbm.permeability == pytest.approx(1e-3 * lbm.superficial_velocity / 1.0, rel=1e-12)
+
+
+def test_relaxation_rate_independence():
+    _require_lbm()
+    from reference.lbm import lbm_sphere_array
+
+    def k(wall, omega):
+        return lbm_sphere_array(C_SEED, 8, wall=wall, omega_even=omega, tolerance=1e-8,
+                                **FREE).permeability
+
+    # TRT with Lambda = 3/16 and half-way bounce-back: the steady solution depends on
+    # Lambda only; measured 1.6e-9 between omega = 1 and 0.7 (and 1.3e-8 at 1.4)
+    assert k("bounce-back", 0.7) / k("bounce-back", 1.0) - 1.0 == pytest.approx(0, abs=1e-6)
+    # the interpolated wall is not: K changed by -1.28 % (0.7 vs 1.0) at d = 8 and by
+    # -0.80 % at d = 12, so k by +1.30 % and +0.80 %.  Pinned loosely so that a wall
+    # that silently fell back to bounce-back (q ignored) fails here.
+    change = k("bouzidi", 0.7) / k("bouzidi", 1.0) - 1.0
+    assert 0.005 < change < 0.02, change
+
+
+def test_not_steady_and_vtk(tmp_path):
+    _require_lbm()
+    import meshio
+
+    from reference.lbm import LBMNotSteady, lbm_plane_channel
+
+    with pytest.raises(LBMNotSteady, match="raise max_steps"):
+        lbm_plane_channel(HEIGHT, 8, max_steps=100, **FREE)
+    result = lbm_plane_channel(HEIGHT, 4, **FREE)
+    path = tmp_path / "channel.vtu"
+    result.lbm.write_vtk(str(path))
+    mesh = meshio.read(path)
+    velocity = mesh.cell_data["velocity"][0]
+    assert velocity.shape == (np.prod(result.lbm.shape), 3)
+    assert velocity[:, 0].max() == pytest.approx(result.lbm.velocity[..., 0].max())
+    assert mesh.cell_data["solid"][0].sum() == result.lbm.solid.sum()

@@ -1,0 +1,85 @@
+"""Throughput of the lattice-Boltzmann reference (printed, never asserted).
+
+    python benchmarks/lbm.py [--shape 100 100 60] [--threads 1 2] [--steps 100]
+
+Times ``--steps`` D3Q19 TRT/Guo stream-collide steps (the kernel of
+:func:`reference.lbm.solve_lbm`, fixed loop sizes, periodic, no solid) on a box of
+``--shape`` cells for each OpenMP thread count, and prints MLUPS (million lattice
+cell updates per second), the estimated bytes per cell held
+(:func:`reference.lbm.bytes_per_cell`) and the bytes moved per cell update (two
+grids: read and write 19 doubles, 2 x 19 x 8 = 304 B), beside the memory-bandwidth
+bound: copy bandwidth measured here with numpy (a large array copy reads and writes
+each byte once) over 304 B.  The first run of a shape compiles its kernel (~10 s; cached
+afterwards by pystencils).  Each thread count runs in its own process, so that
+OMP_NUM_THREADS applies.
+
+Measured 2026-12-17 (2-core machine shared with other jobs, gcc 12, lbmpy 2.0):
+see ``docs/2026-12-17-lbm.md``.
+"""
+
+import argparse
+import os
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+BYTES_PER_UPDATE = 2 * 19 * 8
+
+
+def copy_bandwidth(n_bytes=400_000_000, repeats=5):
+    """Best of ``repeats`` numpy copies of an n_bytes array: bytes read + written per s."""
+    source = np.ones(n_bytes // 8)
+    target = np.empty_like(source)
+    best = float("inf")
+    for _ in range(repeats):
+        start = time.perf_counter()
+        np.copyto(target, source)
+        best = min(best, time.perf_counter() - start)
+    return 2.0 * source.nbytes / best
+
+
+def _time_steps(shape, threads, steps):
+    from reference.lbm.solver import _make_step
+
+    params = {"omega_even": 1.0, "omega_odd": 1.0 / (0.5 + 0.1875 / 0.5)}
+    params.update({f"force_{k}": (1e-6 if k == 0 else 0.0) for k in range(3)})
+    step, _ = _make_step(tuple(shape), threads, params)
+    step.run(2)  # compile and warm up
+    start = time.perf_counter()
+    step.run(steps)
+    elapsed = time.perf_counter() - start
+    return float(np.prod(shape)) * steps / elapsed / 1e6
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--shape", type=int, nargs=3, default=[100, 100, 60])
+    parser.add_argument("--threads", type=int, nargs="+", default=[1, 2])
+    parser.add_argument("--steps", type=int, default=100)
+    parser.add_argument("--child", type=int, default=None, help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.child is not None:
+        print(_time_steps(args.shape, args.child, args.steps))
+        return
+    from reference.lbm import bytes_per_cell, memory_estimate
+
+    bandwidth = copy_bandwidth()
+    bound = bandwidth / BYTES_PER_UPDATE / 1e6
+    print(f"box {tuple(args.shape)}: {np.prod(args.shape):,} cells, {bytes_per_cell(3)} B per "
+          f"cell held, {memory_estimate(args.shape) / 1e9:.3f} GB estimated")
+    print(f"numpy copy bandwidth {bandwidth / 1e9:.1f} GB/s -> bound "
+          f"{bound:.1f} MLUPS at {BYTES_PER_UPDATE} B per cell update")
+    for threads in args.threads:
+        env = dict(os.environ, OMP_NUM_THREADS=str(threads))
+        out = subprocess.run([sys.executable, __file__, "--shape", *map(str, args.shape),
+                              "--steps", str(args.steps), "--child", str(threads)],
+                             env=env, capture_output=True, text=True, check=True)
+        mlups = float(out.stdout.strip().splitlines()[-1])
+        print(f"{threads} thread(s): {mlups:.1f} MLUPS = {mlups / bound:.0%} of the bound "
+              f"({mlups * BYTES_PER_UPDATE / 1e3:.1f} GB/s moved)")
+
+
+if __name__ == "__main__":
+    main()
