@@ -245,3 +245,18 @@ def test_not_steady_and_vtk(tmp_path):
     assert velocity.shape == (np.prod(result.lbm.shape), 3)
     assert velocity[:, 0].max() == pytest.approx(result.lbm.velocity[..., 0].max())
     assert mesh.cell_data["solid"][0].sum() == result.lbm.solid.sum()
+
+
+def test_pipe_and_duct_flow_rates():
+    _require_lbm()
+    from reference.lbm import lbm_duct, lbm_pipe
+
+    # Bouzidi walls from exact ray-cylinder / ray-plane distances; measured flow-rate
+    # errors: pipe +0.82 % (10 voxels across) and +0.14 % (20), duct a = b / 2 +0.96 %
+    # (8 across the short side) and +0.24 % (16).  Checked at the coarse ends, to the
+    # measured value (steady tolerance 1e-6, so 1e-4 is generous) and within 1 %.
+    pipe = lbm_pipe(50e-6, 10, **FREE)
+    assert pipe.flow_rate_error == pytest.approx(0.008219, abs=1e-4)
+    duct = lbm_duct(25e-6, 50e-6, 8, **FREE)
+    assert duct.flow_rate_error == pytest.approx(0.009571, abs=1e-4)
+    assert pipe.lbm.shape == (2, 12, 12) and duct.lbm.shape == (2, 10, 18)

@@ -237,8 +237,36 @@ def _free_size_kernel(dim, n_threads):
                               config=kernel_config)
 
 
-def _make_step(shape, n_threads, kernel_params, fixed_loop_sizes=True):
+@lru_cache(maxsize=None)
+def _step_class():
+    """lbmpy's LatticeBoltzmannStep without its macroscopic getter and setter kernels.
+
+    This module starts every run from rest at unit density and reads the moments from
+    the PDFs itself (see ``fields`` in :func:`solve_lbm`), so those two kernels, code-
+    generated and compiled for every box shape (about 60 % of the set-up time of a
+    small run here), are not built."""
     from lbmpy.lbstep import LatticeBoltzmannStep
+
+    class _Step(LatticeBoltzmannStep):
+        def _compile_macroscopic_setter_and_getter(self):
+            return None, None
+
+        def set_pdf_fields_from_macroscopic_values(self):
+            # equilibrium at rest, rho = 1; zero-centred PDFs store f - w
+            weights = np.array([float(w) for w in self.method.weights])
+            if self.method.conserved_quantity_computation.zero_centered_pdfs:
+                weights[:] = 0.0
+            pdfs = self.data_handling.cpu_arrays[self.pdf_array_name]
+            pdfs[...] = weights
+
+        def post_run(self):
+            pass
+
+    return _Step
+
+
+def _make_step(shape, n_threads, kernel_params, fixed_loop_sizes=True):
+    LatticeBoltzmannStep = _step_class()
 
     config, omega_even = _lb_config(len(shape))
     optimization = {"openmp": n_threads} if n_threads > 1 else {}
