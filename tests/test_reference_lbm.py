@@ -199,9 +199,13 @@ def test_sphere_array_drag():
 
     result = lbm_sphere_array(C_SEED, 8, **FREE)
     error = result.drag / K_ZICK_HOMSY - 1.0
-    # Bouzidi (the default) at d = 8 voxels: -1.7 %, falling to ... (see the module
-    # docstring / docs): within 2.5 % at this resolution
-    assert abs(error) < 0.025, error
+    # Bouzidi (the default), measured -1.72 / -1.12 / -0.53 / -0.32 % at d = 8 / 12 /
+    # 16 / 24 (monotone from below, order ~1.7-1.8).  At d = 8: the measured value to
+    # 1e-4 (the steady tolerance is 1e-6 per check) and, physically, below Zick & Homsy
+    # by less than 2.5 %.  (Half-way bounce-back is +4.08 % here; the velocity getter
+    # bug and Re ~ 1 each moved K by a few tenths of a per cent.)
+    assert error == pytest.approx(-0.01724, abs=1e-4)
+    assert -0.025 < error < 0.0, error
     assert result.voxels_per_diameter == pytest.approx(8.0)
     lbm = result.lbm
     # interpolated walls do not conserve mass exactly: measured -7.4e-9 over the run
@@ -260,3 +264,26 @@ def test_pipe_and_duct_flow_rates():
     duct = lbm_duct(25e-6, 50e-6, 8, **FREE)
     assert duct.flow_rate_error == pytest.approx(0.009571, abs=1e-4)
     assert pipe.lbm.shape == (2, 12, 12) and duct.lbm.shape == (2, 10, 18)
+
+
+def test_packed_tube_axis_and_porosity():
+    _require_lbm()
+    from reference.lbm import lbm_packed_tube
+
+    # one sphere of radius R/2 on the axis (z, at x = y = 0, as reference.bed) of a
+    # periodic tube slice L = 2R, 6 voxels per sphere diameter
+    radius, length = 50e-6, 100e-6
+    result = lbm_packed_tube(radius, length, [[0.0, 0.0, 0.5 * length]], [0.5 * radius],
+                             6, **FREE)
+    exact_porosity = 1.0 - (4.0 / 3.0 * math.pi * (0.5 * radius) ** 3) / (math.pi * radius**2 * length)
+    # voxel porosity of the tube cells: measured 0.8988 against 0.9167 exact (the
+    # staircases of the sphere, 3 cells in radius, and of the tube, 6); a sphere off
+    # the axis (wrong convention) would lie partly or wholly outside the tube, raising
+    # the porosity of the tube cells towards 1
+    assert result.voxel_porosity == pytest.approx(exact_porosity, abs=0.03)
+    assert result.lbm.flow_axis == 2
+    # a sphere in the tube can only lower the permeability below Hagen-Poiseuille's
+    # R^2 / 8 (whose voxel error at 12 voxels across is ~1 %, the pipe test above);
+    # measured 0.245 R^2 / 8
+    assert 0.0 < result.permeability < 0.5 * radius**2 / 8.0
+    assert abs(result.lbm.velocity[..., :2]).max() > 0  # flow goes around the sphere

@@ -128,7 +128,9 @@ class LBMResult:
     ``permeability`` k = mu U / f (m^2) with ``superficial_velocity`` U (m/s) the
     flow rate along ``flow_axis`` over the whole box cross-section (= mean of the
     axial velocity over the box, solids counted as zero); ``voxel_porosity`` the
-    fluid-cell fraction of the box; ``max_velocity`` the largest speed in the fluid
+    fluid-cell fraction of the box; ``n_boundary_links`` the fluid-to-solid links and
+    ``n_fallback_links`` those of them treated by half-way bounce-back because the
+    Bouzidi scheme's second node is solid (narrow gaps); ``max_velocity`` the largest speed in the fluid
     (m/s) at ``body_force_density`` f (N/m^3).  Lattice side: ``max_lattice_velocity``
     (Mach check, < 0.1), ``reynolds_number`` (max speed x l / nu with l the voxel
     hydraulic diameter, at most the box width across the flow), ``lattice_force`` (per unit lattice volume, rho = 1),
@@ -153,6 +155,7 @@ class LBMResult:
     lower: tuple
     voxel_porosity: float
     n_boundary_links: int
+    n_fallback_links: int
     omega_even: float
     omega_odd: float
     lattice_viscosity: float
@@ -320,7 +323,14 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         ``NoSlipLinearBouzidi``), quadratic interpolated bounce-back (lbmpy
         ``QuadraticBounceBack``), both with q from exact geometry, or half-way
         bounce-back (lbmpy ``NoSlip``, a staircase wall).  Measured on the sphere
-        array c = pi/48 (K = 2.8419), see ``docs/2026-12-17-lbm.md``.
+        array c = pi/48 (K = 2.8419) at omega = 1, d = 8 / 12 / 16 / 24 voxels per
+        diameter: Bouzidi -1.72 / -1.12 / -0.53 / -0.32 % (monotone, order ~1.7-1.8),
+        bounce-back +4.08 / +2.19 / +3.03 / +1.07 % (not monotone), hence the
+        default; quadratic (omega = 0.8) -3.89 / -2.10 / -1.15 %.  Bouzidi's K
+        depends on omega (-1.3 % from omega = 1 to 0.7 at d = 8); bounce-back's does
+        not (1e-8).  Details: ``docs/2026-12-17-lbm.md``.  With Bouzidi, links with
+        q < 1/2 whose second fluid node is solid (gaps one cell wide) fall back to
+        half-way bounce-back (``LBMResult.n_fallback_links``).
     omega_even : float
         Even (viscous) TRT relaxation rate in (0, 2); nu_lu = (1/w - 1/2)/3; the odd
         rate follows from Lambda = 3/16 (:func:`magic_odd_rate`).
@@ -420,11 +430,23 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
 
     from lbmpy.boundaries import NoSlip, NoSlipLinearBouzidi, QuadraticBounceBack
 
+    n_fallback = [0]
+
     def init_q(boundary_data):
         index = boundary_data.index_array
         cells = np.stack([index[a] for a in "xyz"[:dim]], axis=1)
-        index["q"] = link_wall_distances(geometry, cells, index["dir"],
-                                         np.array(step.method.stencil))
+        lattice = np.array(step.method.stencil)
+        q = link_wall_distances(geometry, cells, index["dir"], lattice)
+        if wall == "bouzidi":
+            # for q < 1/2 the linear scheme interpolates with the node behind the fluid
+            # cell (x_f - c); in a gap one cell wide that node is solid and its PDFs are
+            # not fluid (a packed bed gained 10 % of its mass that way): fall back to
+            # half-way bounce-back (q = 1/2) on those links
+            behind = cells - lattice[index["dir"]]
+            blind = (q < 0.5) & geometry.solid[tuple(behind.T)]
+            q[blind] = 0.5
+            n_fallback[0] += int(np.count_nonzero(blind))
+        index["q"] = q
 
     if wall == "quadratic" and abs(omega_even - 1.0) < 0.05:
         # lbmpy's QuadraticBounceBack recovers the pre-collision PDF by inverting a
@@ -498,7 +520,9 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
     mass_drift = float(rho[fluid].sum() / n_fluid - 1.0)
     if abs(mass_drift) > max_mass_drift:
         raise LBMUnstable(f"total fluid mass changed by {mass_drift:.2e} (relative), "
-                          f"more than max_mass_drift = {max_mass_drift:g}")
+                          f"more than max_mass_drift = {max_mass_drift:g}; interpolated walls "
+                          f"do not conserve mass exactly, least so in narrow gaps: compare "
+                          f"with wall='bounce-back' (exact) before raising max_mass_drift")
     u = np.where(fluid[..., None], u, 0.0)
     superficial_lu = float(u[..., flow_axis].sum()) / fluid.size
     k_lu = nu_lu * superficial_lu / g_lu
@@ -512,7 +536,8 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         viscosity=float(viscosity), density=float(density), flow_axis=int(flow_axis),
         wall=wall, voxel_size=float(voxel_size), shape=shape,
         lower=tuple(float(v) for v in lower), voxel_porosity=porosity,
-        n_boundary_links=count_boundary_links(geometry.solid, np.array(step.method.stencil)), omega_even=float(omega_even),
+        n_boundary_links=count_boundary_links(geometry.solid, np.array(step.method.stencil)),
+        n_fallback_links=n_fallback[0], omega_even=float(omega_even),
         omega_odd=float(omega_odd), lattice_viscosity=nu_lu, lattice_force=g_lu,
         max_lattice_velocity=speed_max, reynolds_number=speed_max * length / nu_lu,
         mass_drift=mass_drift, steps=steps,
