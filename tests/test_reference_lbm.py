@@ -239,9 +239,10 @@ def test_not_steady_and_vtk(tmp_path):
 
     from reference.lbm import LBMNotSteady, lbm_plane_channel
 
+    # the box and wall of the half-way test above: its kernels are compiled already
     with pytest.raises(LBMNotSteady, match="raise max_steps"):
-        lbm_plane_channel(HEIGHT, 8, max_steps=100, **FREE)
-    result = lbm_plane_channel(HEIGHT, 4, **FREE)
+        lbm_plane_channel(HEIGHT, 8, wall="bounce-back", max_steps=100, **FREE)
+    result = lbm_plane_channel(HEIGHT, 8, wall="bounce-back", **FREE)
     path = tmp_path / "channel.vtu"
     result.lbm.write_vtk(str(path))
     mesh = meshio.read(path)

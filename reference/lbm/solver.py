@@ -384,6 +384,10 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         raise ValueError(f"wall must be one of {WALLS}, got {wall!r}")
     if not 0 <= flow_axis < dim:
         raise ValueError(f"flow_axis must be in 0..{dim - 1}, got {flow_axis}")
+    if wall == "quadratic" and abs(omega_even - 1.0) < 0.05:
+        # lbmpy's QuadraticBounceBack recovers the pre-collision PDF by inverting a
+        # BGK collision, dividing by 1 - omega: singular at omega = 1
+        raise ValueError("wall='quadratic' needs omega_even away from 1 (|omega - 1| >= 0.05)")
     if not (viscosity > 0 and density > 0 and body_force_density > 0 and voxel_size > 0):
         raise ValueError("viscosity, density, body_force_density and voxel_size must be > 0")
     shape = _box_cells(size, voxel_size)
@@ -448,10 +452,6 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
             n_fallback[0] += int(np.count_nonzero(blind))
         index["q"] = q
 
-    if wall == "quadratic" and abs(omega_even - 1.0) < 0.05:
-        # lbmpy's QuadraticBounceBack recovers the pre-collision PDF by inverting a
-        # BGK collision, dividing by 1 - omega: singular at omega = 1
-        raise ValueError("wall='quadratic' needs omega_even away from 1 (|omega - 1| >= 0.05)")
     if wall == "bouzidi":
         boundary = NoSlipLinearBouzidi(init_wall_distance=init_q)
     elif wall == "quadratic":
