@@ -125,7 +125,7 @@ def test_memory_refusal():
 
 def test_unavailable_names_what_is_missing(monkeypatch):
     monkeypatch.setattr(shutil, "which", lambda name: None)
-    if "lbmpy" in sys.modules or _has_lbmpy():
+    if _has_lbmpy():  # the compiler check comes after the import
         with pytest.raises(LBMUnavailable, match="C\\+\\+ compiler"):
             check_available()
     monkeypatch.setitem(sys.modules, "lbmpy", None)  # import lbmpy -> ImportError
