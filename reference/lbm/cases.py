@@ -225,10 +225,11 @@ def lbm_packed_tube(tube_radius, length, centres, radii, voxels_per_diameter,
     one solid layer; the spheres' periodic images along z are included.
 
     Resolution (measured 2026-12-17 on the harness's D/d_p = 5.2 packing, 52 spheres):
-    k = 2.41 / 2.00 / 1.86e-12 m^2 with Bouzidi walls and 1.93 / 1.71 / 1.64e-12 with
-    half-way bounce-back at 8 / 12 / 16 voxels per d_p, against ~1.65e-12 from the FEM
-    extrapolated to touching spheres: not converged at 16; use at least 16 and the
-    spread of the two walls as an error bar (``docs/2026-12-17-lbm.md``).  Bouzidi's
+    k = 2.41 / 2.00 / 1.86 / 1.77e-12 m^2 with Bouzidi walls and 1.93 / 1.71 / 1.64 /
+    1.62e-12 with half-way bounce-back at 8 / 12 / 16 / 24 voxels per d_p, against
+    ~1.65e-12 from the FEM extrapolated to touching spheres: bounce-back converges
+    faster in a bed (pass ``wall="bounce-back"``), Bouzidi is still 9 % above it at 24;
+    the spread of the two is a fair error bar (``docs/2026-12-17-lbm.md``).  Bouzidi's
     mass drift exceeds the default ``max_mass_drift`` (1e-3) at 8 voxels per d_p.
     """
     centres = np.asarray(centres, dtype=float)
