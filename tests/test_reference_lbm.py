@@ -220,7 +220,7 @@ def test_relaxation_rate_independence():
     from reference.lbm import lbm_sphere_array
 
     def k(wall, omega):
-        return lbm_sphere_array(C_SEED, 8, wall=wall, omega_even=omega, tolerance=1e-8,
+        return lbm_sphere_array(C_SEED, 8, wall=wall, omega_even=omega, tolerance=1e-7,
                                 **FREE).permeability
 
     # TRT with Lambda = 3/16 and half-way bounce-back: the steady solution depends on
@@ -257,14 +257,16 @@ def test_pipe_and_duct_flow_rates():
     from reference.lbm import lbm_duct, lbm_pipe
 
     # Bouzidi walls from exact ray-cylinder / ray-plane distances; measured flow-rate
-    # errors: pipe +0.82 % (10 voxels across) and +0.14 % (20), duct a = b / 2 +0.96 %
-    # (8 across the short side) and +0.24 % (16).  Checked at the coarse ends, to the
-    # measured value (steady tolerance 1e-6, so 1e-4 is generous) and within 1 %.
+    # errors: pipe +0.82 % (10 voxels across) and +0.14 % (20), square duct +0.92 % (10)
+    # and +0.24 % (20; a = b / 2: +0.96 % at 8 across the short side, +0.24 % at 16).
+    # Checked at the coarse ends, to the measured value (steady tolerance 1e-6, so
+    # 1e-4 is generous) and so within 1 %.  Both boxes are 2 x 12 x 12, so they share
+    # one compiled boundary kernel.
     pipe = lbm_pipe(50e-6, 10, **FREE)
     assert pipe.flow_rate_error == pytest.approx(0.008219, abs=1e-4)
-    duct = lbm_duct(25e-6, 50e-6, 8, **FREE)
-    assert duct.flow_rate_error == pytest.approx(0.009571, abs=1e-4)
-    assert pipe.lbm.shape == (2, 12, 12) and duct.lbm.shape == (2, 10, 18)
+    duct = lbm_duct(25e-6, 25e-6, 10, **FREE)
+    assert duct.flow_rate_error == pytest.approx(0.009233, abs=1e-4)
+    assert pipe.lbm.shape == duct.lbm.shape == (2, 12, 12)
 
 
 def test_packed_tube_axis_and_porosity():
