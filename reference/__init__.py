@@ -4,7 +4,10 @@ Modules: :mod:`reference.analytic` (channel flows, sphere- and cylinder-array dr
 series and tables), :mod:`reference.meshes` (gmsh periodic second-order meshes),
 :mod:`reference.periodic` (periodic DOF maps), :mod:`reference.stokes` (the P2/P1
 solver), :mod:`reference.cases` (the cases and their result dataclasses),
-:mod:`reference.bed` (a periodic slice of a packed tube and its permeability).
+:mod:`reference.bed` (a periodic slice of a packed tube and its permeability),
+:mod:`reference.lbm` (a lattice-Boltzmann solver on lbmpy for the same cases; import it
+as ``reference.lbm``: this package's namespace holds the FEM, so that a change to one
+solver leaves the other's cached runs alone, and lbmpy is imported only when it runs).
 
 This package never imports ``validation`` or ``sph``.
 """
