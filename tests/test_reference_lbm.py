@@ -20,8 +20,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from reference.lbm import LBMUnavailable, Solids, check_available, solve_lbm
-from reference.lbm.geometry import (count_boundary_links, link_wall_distances,
-                                    periodic_images, voxelise)
+from reference.lbm.geometry import count_boundary_links, link_wall_distances, periodic_images, voxelise
 
 D3Q19 = np.array([(0, 0, 0), (1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1),
                   (0, 0, -1), (1, 1, 0), (-1, 1, 0), (1, -1, 0), (-1, -1, 0), (1, 0, 1),

@@ -8,14 +8,32 @@ when a solve runs, so importing this package never needs it.
 """
 
 from .geometry import Solids
-from .solver import (DEFAULT_WALL, LBMNotSteady, LBMResult, LBMUnavailable, LBMUnstable,
-                     bytes_per_cell, check_available, memory_estimate, solve_lbm)
+from .solver import (
+                     DEFAULT_WALL,
+                     LBMNotSteady,
+                     LBMResult,
+                     LBMUnavailable,
+                     LBMUnstable,
+                     bytes_per_cell,
+                     check_available,
+                     memory_estimate,
+                     solve_lbm,
+)
 
 __all__ = ["Solids", "DEFAULT_WALL", "LBMNotSteady", "LBMResult", "LBMUnavailable",
            "LBMUnstable", "bytes_per_cell", "check_available", "memory_estimate", "solve_lbm"]
 
-from .cases import (LBMArrayResult, LBMChannelResult, LBMPackedTubeResult, lbm_cylinder_array,
-                    lbm_duct, lbm_packed_tube, lbm_pipe, lbm_plane_channel, lbm_sphere_array)
+from .cases import (
+                     LBMArrayResult,
+                     LBMChannelResult,
+                     LBMPackedTubeResult,
+                     lbm_cylinder_array,
+                     lbm_duct,
+                     lbm_packed_tube,
+                     lbm_pipe,
+                     lbm_plane_channel,
+                     lbm_sphere_array,
+)
 
 __all__ += ["LBMArrayResult", "LBMChannelResult", "LBMPackedTubeResult", "lbm_cylinder_array",
             "lbm_duct", "lbm_packed_tube", "lbm_pipe", "lbm_plane_channel", "lbm_sphere_array"]

@@ -143,7 +143,6 @@ def voxelise(solids, lower, dx, shape):
     dim = len(shape)
     lower = np.asarray(lower, dtype=float)
     shape = tuple(int(n) for n in shape)
-    size = np.asarray(shape) * dx
     centres, radii = solids.sphere_arrays(dim)
     # lattice units, origin at the box's lower corner
     c_lu = (centres - lower) / dx
@@ -242,7 +241,6 @@ def link_wall_distances(geometry, cells, directions, stencil, n_candidates=4):
     """
     cells = np.asarray(cells)
     stencil = np.asarray(stencil)
-    dim = cells.shape[1]
     c = stencil[np.asarray(directions)].astype(float)
     x = cells.astype(float) - 0.5
     target = np.asarray(cells) + stencil[np.asarray(directions)]

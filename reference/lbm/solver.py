@@ -26,8 +26,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from .geometry import (Solids, count_boundary_links, hydraulic_diameter, link_wall_distances,
-                       voxelise)
+from .geometry import Solids, count_boundary_links, hydraulic_diameter, link_wall_distances, voxelise
 
 #: TRT magic parameter Lambda = (1/w_even - 1/2)(1/w_odd - 1/2); 3/16 puts half-way
 #: bounce-back walls exactly half-way for Poiseuille flow (Ginzburg & d'Humieres 2003).
