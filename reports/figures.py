@@ -49,7 +49,8 @@ REFERENCE_KEYS = {
     "decay_rate": "decay_rate",
 }
 
-_MARKERS = {"fem": "s", "sph": "o"}
+_MARKERS = {"fem": "s", "sph": "o", "lbm": "D"}
+_COLOURS = {"fem": "C0", "sph": "C1", "lbm": "C2"}
 
 
 def _ok(table: pd.DataFrame) -> pd.DataFrame:
@@ -187,7 +188,7 @@ def drag_coefficient_figure(table: pd.DataFrame, re_range: tuple[float, float] =
             finest = group.sort_values("resolution").groupby("param_re").tail(1)
             cd = [drag_coefficient_from_K(k, r) for k, r in zip(finest["K"], finest["param_re"])]
             _points(ax.loglog, finest["param_re"], cd, _MARKERS.get(backend, "^"), resolved_mask(finest),
-                    f"{backend} (this suite)", ms=7, color="C0" if backend == "fem" else "C1")
+                    f"{backend} (this suite)", ms=7, color=_COLOURS.get(backend, "C3"))
             if backend == "fem" and len(finest) == 1:
                 # The FEM solves Stokes flow: K does not depend on Re, so one run gives the whole line.
                 K = float(finest["K"].iloc[0])
@@ -322,7 +323,7 @@ def bed_permeability_figure(table: pd.DataFrame) -> Figure | None:
     for (backend, length), group in rows.groupby([rows["backend"], lengths], dropna=False):
         label = f"{backend}, beds {length:g} d_p long" if several else f"{backend} (this suite)"
         _points(ax.semilogy, group["param_diameter_ratio"], group["permeability"], _MARKERS.get(backend, "^"),
-                resolved_mask(group), label, ms=8, mew=1.5, color="C0" if backend == "fem" else "C1")
+                resolved_mask(group), label, ms=8, mew=1.5, color=_COLOURS.get(backend, "C3"))
     if "ergun_permeability" in rows:
         ax.semilogy(ratio, rows["ergun_permeability"], "ks--", mfc="none", label="Ergun (seed eq 2)")
     for number, (name, column) in enumerate(_correlation_columns(rows).items()):

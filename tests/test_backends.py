@@ -14,13 +14,13 @@ from validation.references import reference_profile, reference_values
 
 
 def test_registry_holds_protocol_conforming_backends():
-    assert set(BACKENDS) == {"sph", "fem"}
+    assert set(BACKENDS) == {"sph", "fem", "lbm"}
     for backend in BACKENDS.values():
         assert isinstance(backend, Backend)
         for cls in backend.cases:
             assert cls in CASES.values()
-    with pytest.raises(ValueError, match="unknown backend 'lbm'; known backends: sph, fem"):
-        get_backend("lbm")
+    with pytest.raises(ValueError, match="unknown backend 'dpd'; known backends: sph, fem, lbm"):
+        get_backend("dpd")
 
 
 def test_support_is_declared_per_case_class():

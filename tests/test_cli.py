@@ -67,7 +67,7 @@ def test_run_with_resolution(echo, capsys):
     "argv, message",
     [
         (["run", "sphere-arrays", "--backend", "echo"], "unknown case 'sphere-arrays'"),
-        (["run", "sphere-array", "--backend", "lbm"], "unknown backend 'lbm'"),
+        (["run", "sphere-array", "--backend", "dpd"], "unknown backend 'dpd'"),
         (["run", "sphere-array", "--backend", "echo", "--param", "Re=1"], "unknown parameter 'Re'"),
         (["run", "sphere-array", "--backend", "echo", "--param", "re=20"], "re = 20.0 is out of range"),
         (["run", "sphere-array", "--backend", "echo", "--param", "re"], "--param expects NAME=VALUE"),

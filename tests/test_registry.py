@@ -2,7 +2,7 @@
 
 import pytest
 
-from validation.adapters import fem, sph
+from validation.adapters import fem, lbm, sph
 from validation.backends import BACKENDS, supports
 from validation.cases import CASES
 from validation.references import reference_values
@@ -16,7 +16,7 @@ def test_every_case_has_a_reference_and_a_backend(name):
     assert any(supports(backend, case) for backend in BACKENDS.values()), f"no backend runs {name}"
 
 
-@pytest.mark.parametrize(("name", "adapter"), [("sph", sph), ("fem", fem)])
+@pytest.mark.parametrize(("name", "adapter"), [("sph", sph), ("fem", fem), ("lbm", lbm)])
 def test_a_backend_declares_exactly_the_cases_of_its_runner_table(name, adapter):
     backend = BACKENDS[name]
     assert backend.cases == frozenset(adapter.RUNNERS)

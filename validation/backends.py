@@ -100,9 +100,10 @@ def unavailable_reason(backend: Backend) -> str | None:
 def builtin_backends() -> dict[str, Backend]:
     """The backends of this suite, by name: the adapters of ``validation.adapters``."""
     from validation.adapters.fem import FEMBackend
+    from validation.adapters.lbm import LBMBackend
     from validation.adapters.sph import SPHBackend
 
-    return {backend.name: backend for backend in (SPHBackend(), FEMBackend())}
+    return {backend.name: backend for backend in (SPHBackend(), FEMBackend(), LBMBackend())}
 
 
 #: The registry the campaign, the CLI and the report look backends up in; add to it to

@@ -89,6 +89,18 @@ QUANTITIES: dict[str, Quantity] = {
     "particles_across": _Q("1", "SPH particles across the case's length scale"),
     "elements_across": _Q("1", "FEM elements across the case's length scale"),
     "elements_per_particle_diameter": _Q("1", "FEM elements per particle diameter (largest edge d_p / this)"),
+    # lattice Boltzmann (validation.adapters.lbm)
+    "voxels_per_diameter": _Q("1", "lattice cells per sphere, cylinder or particle diameter"),
+    "voxels_across": _Q("1", "lattice cells across the channel"),
+    "voxel_porosity": _Q("1", "fluid-cell fraction of the lattice (of the tube, for a bed)"),
+    "steps": _Q("1", "lattice time steps to steady state"),
+    "mlups": _Q("1", "million lattice cell updates per second (time loop)"),
+    "max_lattice_velocity": _Q("1", "largest speed in lattice units (Mach check, < 0.1)"),
+    "lattice_reynolds_number": _Q("1", "largest speed x voxel hydraulic diameter / lattice viscosity"),
+    "mass_drift": _Q("1", "relative change of the fluid mass over the run"),
+    "steady_change": _Q("1", "relative change of the flow rate over the last steady-state check"),
+    "lbm_wall": _Q("", "no-slip rule at the walls: bouzidi (interpolated) or bounce-back (half-way)"),
+    "n_cells": _Q("1", "lattice cells of the box"),
     # packed beds
     "porosity": _Q("1", "exact porosity of the packing (fluid fraction of the tube slice)"),
     "sph_porosity": _Q("1", "sum of SPH particle volumes over the tube volume"),

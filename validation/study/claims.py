@@ -38,6 +38,7 @@ from validation.study.instances import (
     SEED_BED_RESOLUTION,
     SEED_SPH_RESOLUTION,
     SEED_SPHERE,
+    STEADY_CHANNEL,
     paper_beds,
 )
 
@@ -356,8 +357,52 @@ def claim_bed_sph_vs_fem(table: pd.DataFrame) -> Claim:
     return judge(name, statement, float(k[-1]), float(fem["permeability"]), tolerance, source, note=note)
 
 
-CLAIMS += [claim_bed_darcy_r2, claim_bed_porosity]
-PAPER_BED_CLAIMS: list[Callable[[pd.DataFrame], Claim]] = [claim_bed_darcy_r2_all, claim_bed_ergun_large_ratio,
+# --- Lattice Boltzmann (validation.adapters.lbm) -----------------------------------------
+
+_LBM_NOTE = "docs/2026-12-17-lbm.md"
+
+
+def claim_lbm_sphere_drag(table: pd.DataFrame) -> Claim:
+    return finest_claim(
+        table, "lbm-sphere-array-K",
+        "LBM drag K of a sphere in the seed's periodic cell (c = pi/48) matches the periodic-array value",
+        SEED_SPHERE, "lbm", "K", "K_periodic", 1e-2,
+        f"{_LBM_NOTE}: Bouzidi walls, K -1.7 / -1.1 / -0.5 % at 8 / 12 / 16 voxels per diameter (monotonic)")
+
+
+def claim_lbm_poiseuille_order(table: pd.DataFrame) -> Claim:
+    return convergence_claim(
+        table, "lbm-plane-poiseuille-order",
+        "LBM steady plane-Poiseuille flow rate converges at second order",
+        STEADY_CHANNEL, "lbm", "flow_rate", "flow_rate", 2.0, 0.2,
+        f"{_LBM_NOTE}: half-way walls hold the parabola at the nodes, the flow rate errs by 1/(2 n^2) "
+        "(order 2); 0.2 allows the Bouzidi walls' measured 2.04-2.14")
+
+
+def claim_lbm_bed_vs_fem(table: pd.DataFrame) -> Claim:
+    """The LBM bed permeability at its finest resolution against the FEM's on the same packing."""
+    name = "lbm-bed-k-vs-fem"
+    statement = ("LBM permeability of the quick bed's packing (D/dp = 5.2, spheres touching) at its finest "
+                 "resolution lies within 15 % of the FEM's on the same packing (spheres shrunk by 1 %)")
+    tolerance = 0.15
+    source = ("the two estimated errors added: FEM +11 % from the 1 % shrink and >= 2 % from the mesh "
+              "(docs/2026-12-13-fem-bed.md); LBM half-way walls -1.2 % from 16 to 24 voxels per d_p "
+              f"({_LBM_NOTE})")
+    rows, lbm = finest_ok(table, QUICK_BED, "lbm", "permeability")
+    fem_rows, fem = finest_ok(table, QUICK_BED, "fem", "permeability")
+    if lbm is None or fem is None:
+        return missing(name, statement, tolerance, source,
+                       why_missing(rows if lbm is None else fem_rows, "lbm" if lbm is None else "fem",
+                                   "the quick packed bed"))
+    return judge(name, statement, float(lbm["permeability"]), float(fem["permeability"]), tolerance, source,
+                 note=f"LBM at {lbm['resolution']:g} voxels per d_p ({lbm.get('lbm_wall')} walls), FEM at "
+                      f"{fem['resolution']:g} elements per d_p; k_LBM / k_FEM = "
+                      f"{float(lbm['permeability']) / float(fem['permeability']):.3f}")
+
+
+CLAIMS += [claim_bed_darcy_r2, claim_bed_porosity, claim_lbm_sphere_drag, claim_lbm_poiseuille_order]
+PAPER_BED_CLAIMS: list[Callable[[pd.DataFrame], Claim]] = [claim_lbm_bed_vs_fem, claim_bed_darcy_r2_all,
+                                                           claim_bed_ergun_large_ratio,
                                                            claim_bed_sph_vs_fem]
 
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 
 from validation.adapters.sph import RUNNERS as SPH_RUNNERS
-from validation.cases import PackedBed, SphereArray
+from validation.cases import PackedBed, PlanePoiseuille, SphereArray
 
 __all__ = [
     "BED_STUDY",
@@ -20,6 +20,11 @@ __all__ = [
     "BED_SUPERFICIAL_VELOCITY",
     "CYLINDER_FRACTIONS",
     "FEM_BED_SWEEP_RATIOS",
+    "LBM_BED_RESOLUTIONS",
+    "LBM_CHANNEL_RESOLUTIONS",
+    "LBM_FINE_BED_RATIOS",
+    "LBM_QUICK_BED_RESOLUTION",
+    "LBM_SPHERE_RESOLUTIONS",
     "PAPER_CYLINDER_FRACTIONS",
     "PAPER_SPHERE_FRACTIONS",
     "QUICK_BED",
@@ -29,6 +34,7 @@ __all__ = [
     "SEED_FIGURE3_RE",
     "SEED_SPHERE",
     "SEED_SPH_RESOLUTION",
+    "STEADY_CHANNEL",
     "paper_beds",
     "seed_re_sweep",
 ]
@@ -84,6 +90,22 @@ BED_STUDY_FEM_RESOLUTIONS = (3.0, 4.0, 5.0, 6.0)
 # (4-6 d_p long, to hold 13 SPH spacings) need 0.3-0.9 million elements, beyond this
 # machine's memory.
 FEM_BED_SWEEP_RATIOS = (5.8, 6.6)
+
+
+#: The plane channel at a time its start-up transient has decayed to round-off: the case
+#: steady solvers (FEM, LBM) answer, the Morris series being the steady parabola there.
+STEADY_CHANNEL = PlanePoiseuille(time=5.0)
+
+#: Voxels per diameter of the lattice-Boltzmann resolution studies: the quick tier's sphere
+#: cell and the paper tier's beds (docs/2026-12-17-lbm.md: K -1.7 / -1.1 / -0.5 % at 8 / 12 / 16).
+LBM_SPHERE_RESOLUTIONS = (8.0, 12.0, 16.0)
+LBM_CHANNEL_RESOLUTIONS = (8.0, 16.0, 32.0)
+LBM_QUICK_BED_RESOLUTION = 8.0
+LBM_BED_RESOLUTIONS = (8.0, 12.0, 16.0)
+#: The seed's beds the paper tier runs at every resolution of LBM_BED_RESOLUTIONS; the
+#: others at the two coarser ones (16 per d_p at D/dp = 15.1 is ~5.7 million cells, hours on
+#: 2 cores at the measured 4-8 MLUPS).
+LBM_FINE_BED_RATIOS = (5.2, 5.8, 6.6, 7.5)
 
 
 def paper_beds() -> tuple[PackedBed, ...]:

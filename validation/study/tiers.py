@@ -10,6 +10,11 @@ from validation.study.instances import (
     BED_STUDY_RESOLUTIONS,
     CYLINDER_FRACTIONS,
     FEM_BED_SWEEP_RATIOS,
+    LBM_BED_RESOLUTIONS,
+    LBM_CHANNEL_RESOLUTIONS,
+    LBM_FINE_BED_RATIOS,
+    LBM_QUICK_BED_RESOLUTION,
+    LBM_SPHERE_RESOLUTIONS,
     PAPER_CYLINDER_FRACTIONS,
     PAPER_SPHERE_FRACTIONS,
     QUICK_BED,
@@ -17,6 +22,7 @@ from validation.study.instances import (
     SEED_BED_RESOLUTION,
     SEED_SPH_RESOLUTION,
     SEED_SPHERE,
+    STEADY_CHANNEL,
     paper_beds,
     seed_re_sweep,
 )
@@ -50,6 +56,11 @@ def quick_tier() -> list[TierEntry]:
         # bed pipeline end to end in about 20 s here (validation.adapters.sph_bed; k is still ~4 x
         # the FEM's at this resolution, 1.25 x at 64 across: the pores are not resolved).
         TierEntry((QUICK_BED,), ("sph",), (QUICK_BED_RESOLUTION,)),
+        # The lattice Boltzmann: the seed's cell at three resolutions, the steady plane
+        # channel (second order), and the quick bed's packing, coarse (about 30 s here).
+        TierEntry((SEED_SPHERE,), ("lbm",), LBM_SPHERE_RESOLUTIONS),
+        TierEntry((STEADY_CHANNEL,), ("lbm",), LBM_CHANNEL_RESOLUTIONS),
+        TierEntry((QUICK_BED,), ("lbm",), (LBM_QUICK_BED_RESOLUTION,)),
     ]
 
 
@@ -90,6 +101,15 @@ def paper_tier() -> list[TierEntry]:
         # the same packing (validation.study.claims.claim_bed_sph_vs_fem).
         TierEntry((BED_STUDY,), ("sph",), BED_STUDY_RESOLUTIONS),
         TierEntry((BED_STUDY,), ("fem",), BED_STUDY_FEM_RESOLUTIONS),
+        # The lattice Boltzmann on Zick & Homsy's table and on every seed bed (the FEM's
+        # packing, spheres not shrunk), with the quick bed beside the FEM's 3-5 per d_p.
+        TierEntry(tuple(SphereArray(solid_fraction=c) for c in PAPER_SPHERE_FRACTIONS), ("lbm",),
+                  LBM_SPHERE_RESOLUTIONS),
+        TierEntry((QUICK_BED,), ("lbm",), LBM_BED_RESOLUTIONS),
+        TierEntry(tuple(b for b in paper_beds() if b.diameter_ratio in LBM_FINE_BED_RATIOS), ("lbm",),
+                  LBM_BED_RESOLUTIONS),
+        TierEntry(tuple(b for b in paper_beds() if b.diameter_ratio not in LBM_FINE_BED_RATIOS), ("lbm",),
+                  LBM_BED_RESOLUTIONS[:2]),
     ]
 
 

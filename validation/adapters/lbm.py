@@ -1,0 +1,243 @@
+"""The ``lbm`` backend: each case on the lattice-Boltzmann solver of ``reference.lbm`` (lbmpy).
+
+Resolution: voxels across the case's length scale: per sphere or cylinder diameter for
+the arrays, per particle diameter d_p for a bed, across the channel height, the duct's
+smaller side or the pipe diameter. Stokes flow is linear in the driving, so every case
+is solved at a unit body force density and scaled to the case's velocity, as the FEM
+does (K and F/(mu U) do not depend on Re). The plane channel is steady only.
+
+Walls: interpolated bounce-back (Bouzidi) for the arrays and channels, where it
+converges monotonically (sphere array at c = pi/48: K -1.72 / -1.12 / -0.53 / -0.32 %
+at 8 / 12 / 16 / 24 voxels per diameter, against +4.1 / +2.2 / +3.0 / +1.1 % with
+half-way bounce-back); half-way bounce-back in beds, where it converges faster (D/dp =
+5.2: k 1.93 / 1.71 / 1.64 / 1.62e-12 m^2 at 8-24 per d_p, Bouzidi 2.41 / 2.00 / 1.86 /
+1.77e-12: docs/2026-12-17-lbm.md). A bed is the packing the FEM meshes
+(:func:`validation.adapters.fem.fem_bed_packing`), spheres not shrunk.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Any
+
+from validation.adapters.availability import missing_modules
+from validation.adapters.fields import save_fields
+from validation.adapters.resources import check_memory
+from validation.beds.correlations import bed_correlations
+from validation.beds.geometry import SEED_PACKING_RESOLUTION, bed_packing
+from validation.beds.packing import packing_from_csv
+from validation.cases import Case, CylinderArray, PackedBed, Pipe, PlanePoiseuille, RectangularDuct, SphereArray
+from validation.resolution import Resolution, Runner
+
+__all__ = ["LBMBackend", "RUNNERS", "estimate_memory_bytes"]
+
+#: Start-up Poiseuille: the slowest mode decays as exp(-pi^2 nu t / H^2) from 32/pi^3 of the
+#: steady centreline velocity (Morris, Fox & Zhu 1997); a steady solver answers only below this.
+STEADY_TRANSIENT_TOLERANCE = 1e-4
+
+#: Bytes per lattice cell of a D3Q19 double-precision run with two PDF grids and its fields
+#: (reference.lbm.solver.bytes_per_cell(3)), used before lbmpy is imported.
+BYTES_PER_CELL_3D = 417.0
+
+
+def _lbm():
+    # lazily, so that the harness and the CLI work without lbmpy (validation.backends)
+    import reference.lbm
+
+    return reference.lbm
+
+
+def _solver_record(result: Any) -> dict[str, Any]:
+    return {"iterations": int(result.steps), "steps": int(result.steps), "mlups": float(result.mlups),
+            "voxel_porosity": float(result.voxel_porosity), "max_lattice_velocity": float(result.max_lattice_velocity),
+            "lattice_reynolds_number": float(result.reynolds_number), "mass_drift": float(result.mass_drift),
+            "steady_change": float(result.steady_change), "lbm_wall": str(result.wall),
+            "n_cells": int(math.prod(result.shape)), "wall_time_s": float(result.wall_time_s)}
+
+
+def _sphere_array(case: SphereArray, resolution: float) -> dict[str, Any]:
+    result = _lbm().lbm_sphere_array(case.solid_fraction, resolution, viscosity=case.viscosity,
+                                     cell_length=case.cell_length)
+    save_fields(result.lbm, "lbm-sphere-array")
+    scale = case.superficial_velocity / result.superficial_velocity
+    return {"K": float(result.drag), "superficial_velocity": case.superficial_velocity,
+            "pressure_gradient": float(result.lbm.body_force_density * scale),
+            # C_d = 24 K / Re, as for the FEM (validation.references.drag_coefficient_from_K)
+            "drag_coefficient": 24.0 * float(result.drag) / case.re, "permeability": float(result.permeability),
+            "voxels_per_diameter": float(result.voxels_per_diameter), **_solver_record(result.lbm)}
+
+
+def _cylinder_array(case: CylinderArray, resolution: float) -> dict[str, Any]:
+    result = _lbm().lbm_cylinder_array(case.solid_fraction, resolution, viscosity=case.viscosity,
+                                       cell_length=case.cell_length)
+    save_fields(result.lbm, "lbm-cylinder-array")
+    scale = case.superficial_velocity / result.superficial_velocity
+    return {"F_over_mu_U": float(result.drag), "superficial_velocity": case.superficial_velocity,
+            "pressure_gradient": float(result.lbm.body_force_density * scale),
+            "permeability": float(result.permeability), "voxels_per_diameter": float(result.voxels_per_diameter),
+            **_solver_record(result.lbm)}
+
+
+def _channel_record(result: Any, name: str) -> dict[str, Any]:
+    save_fields(result.lbm, name)
+    return {"flow_rate": float(result.flow_rate), "max_velocity": float(result.max_velocity),
+            "flow_rate_error": float(result.flow_rate_error),
+            "velocity_error": abs(float(result.max_velocity) / float(result.max_velocity_exact) - 1.0),
+            "voxels_across": float(result.voxels_across), **_solver_record(result.lbm)}
+
+
+def _plane_poiseuille(case: PlanePoiseuille, resolution: float) -> dict[str, Any]:
+    transient = 32.0 / math.pi**3 * math.exp(-math.pi**2 * case.kinematic_viscosity * case.time
+                                             / case.channel_height**2)
+    if transient > STEADY_TRANSIENT_TOLERANCE:
+        raise ValueError(f"the lbm backend solves steady flow; at time = {case.time:g} s the start-up transient is "
+                         f"{transient:.2g} of the steady velocity (> {STEADY_TRANSIENT_TOLERANCE:g}): use a later time")
+    result = _lbm().lbm_plane_channel(case.channel_height, int(round(resolution)), viscosity=case.viscosity,
+                                      body_force_density=case.density * case.body_force)
+    return _channel_record(result, "lbm-plane-poiseuille")
+
+
+def _duct(case: RectangularDuct, resolution: float) -> dict[str, Any]:
+    result = _lbm().lbm_duct(case.width / 2.0, case.height / 2.0, int(round(resolution)), viscosity=case.viscosity,
+                             body_force_density=case.pressure_gradient)
+    return _channel_record(result, "lbm-duct")
+
+
+def _pipe(case: Pipe, resolution: float) -> dict[str, Any]:
+    result = _lbm().lbm_pipe(case.diameter / 2.0, int(round(resolution)), viscosity=case.viscosity,
+                             body_force_density=case.pressure_gradient)
+    return _channel_record(result, "lbm-pipe")
+
+
+def _bed_packing(case: PackedBed) -> tuple[Any, str]:
+    # the FEM's packing (validation.adapters.fem.fem_bed_packing), without importing the FEM adapter
+    if case.sphere_centres_csv:
+        packing = packing_from_csv(case.sphere_centres_csv)
+        return packing, f"CSV bed, length {packing.length / packing.mean_particle_diameter:.3g} dp"
+    geometry = bed_packing(case, int(round(SEED_PACKING_RESOLUTION)))
+    return geometry.packing, f"the SPH packing at {SEED_PACKING_RESOLUTION:g} across D: {geometry.length_note}"
+
+
+def _packed_bed(case: PackedBed, resolution: float) -> dict[str, Any]:
+    packing, note = _bed_packing(case)
+    dp = packing.mean_particle_diameter
+    porosity = packing.porosity()
+    result = _lbm().lbm_packed_tube(0.5 * packing.tube_diameter, packing.length, packing.centres, packing.radii,
+                                    resolution, viscosity=case.viscosity, wall="bounce-back")
+    save_fields(result.lbm, "lbm-packed-bed")
+    k = float(result.permeability)
+    return {"porosity": float(porosity), "voxel_porosity": float(result.voxel_porosity), "permeability": k,
+            "pressure_gradient": case.viscosity * case.superficial_velocity / k,
+            "superficial_velocity": case.superficial_velocity, **bed_correlations(porosity, dp, packing.tube_diameter),
+            "particle_diameter": float(dp), "diameter_ratio_packing": float(packing.d_ratio),
+            "n_spheres": int(packing.n_spheres), "bed_length": float(packing.length),
+            "bed_length_dp": float(packing.length / dp), "bed_length_note": note,
+            "voxels_per_diameter": float(result.voxels_per_diameter),
+            **{k_: v for k_, v in _solver_record(result.lbm).items() if k_ != "voxel_porosity"}}
+
+
+def _per_diameter(case: Case) -> float:
+    return 1.0
+
+
+#: How each case runs on this backend and from which resolution it is resolved (measured in
+#: docs/2026-12-17-lbm.md): the one table the backend's ``cases`` and defaults come from.
+RUNNERS: dict[type, Runner] = {
+    SphereArray: Runner(_sphere_array, Resolution(
+        "voxels_per_diameter", _per_diameter, 16.0, "1 % of Zick & Homsy's K",
+        "docs/2026-12-17-lbm.md: K -0.53 % at 16 voxels per diameter, c = pi/48, Bouzidi walls")),
+    CylinderArray: Runner(_cylinder_array, Resolution(
+        "voxels_per_diameter", _per_diameter, 16.0, "0.5 % of Sangani & Acrivos' F/(mu U)",
+        "docs/2026-12-17-lbm.md: -0.42 % at 16 voxels per diameter, c = 0.2")),
+    PlanePoiseuille: Runner(_plane_poiseuille, Resolution(
+        "voxels_across", _per_diameter, 16.0, "0.2 % of the flow rate",
+        "docs/2026-12-17-lbm.md: second order, flow-rate error 1/(2 n^2) with half-way walls")),
+    RectangularDuct: Runner(_duct, Resolution(
+        "voxels_across", _per_diameter, 20.0, "0.3 % of White's flow rate",
+        "docs/2026-12-17-lbm.md: +0.24 % at 20 voxels across a square duct")),
+    Pipe: Runner(_pipe, Resolution(
+        "voxels_across", _per_diameter, 20.0, "0.2 % of Hagen-Poiseuille",
+        "docs/2026-12-17-lbm.md: +0.14 % at 20 voxels across")),
+    # not converged at 24 voxels per d_p (the two wall rules 9 % apart): no threshold yet
+    PackedBed: Runner(_packed_bed, fallback_resolution=16.0),
+}
+
+
+def _cells(case: Case, resolution: float) -> float:
+    """Lattice cells of the run of ``case`` at ``resolution``, from the case's geometry (before meshing anything)."""
+    if isinstance(case, SphereArray):
+        return (resolution * case.cell_length / case.sphere_diameter) ** 3
+    if isinstance(case, CylinderArray):
+        return (resolution * case.cell_length / case.cylinder_diameter) ** 2
+    if isinstance(case, PlanePoiseuille):
+        return (resolution + 2.0) * 4.0
+    if isinstance(case, RectangularDuct):
+        across = resolution / min(case.width, case.height)
+        return (case.width * across + 2.0) * (case.height * across + 2.0) * 4.0
+    if isinstance(case, Pipe):
+        return (resolution + 2.0) ** 2 * 4.0
+    if isinstance(case, PackedBed):
+        per_length = resolution / case.particle_diameter
+        return (case.bed_diameter * per_length + 2.0) ** 2 * max(case.length_in_particle_diameters, 4.5) * resolution
+    raise ValueError(f"the lbm backend does not run case {case.cli_name!r}")
+
+
+def estimate_memory_bytes(case: Case, resolution: float) -> float:
+    """Peak memory [bytes] of the run: its lattice cells times BYTES_PER_CELL_3D (2D runs are smaller).
+
+    A bed's slice is at least 4.5 d_p long here: the FEM's packing rounds the case's length
+    up to 13 SPH spacings (validation.beds.geometry), 4.4 d_p at D/dp = 15.1.
+
+    >>> round(estimate_memory_bytes(SphereArray(), 16) / 2**20)  # 32^3 cells
+    13
+    """
+    return BYTES_PER_CELL_3D * _cells(case, resolution)
+
+
+class LBMBackend:
+    """Adapter of the lattice-Boltzmann solver of ``reference.lbm`` (see the module docstring)."""
+
+    name = "lbm"
+    cases: frozenset[type] = frozenset(RUNNERS)
+
+    def default_resolution(self, case: Case) -> float:
+        return RUNNERS[type(case)].default_resolution(case)
+
+    def seed_resolution(self, case: Case) -> float | None:
+        """The seed ran no lattice Boltzmann: None."""
+        return None
+
+    def accuracy(self, case: Case, resolution: float) -> dict[str, Any]:
+        """Whether ``resolution`` resolves ``case`` here, and by what measure."""
+        return RUNNERS[type(case)].accuracy(case, resolution)
+
+    def unavailable_reason(self) -> str | None:
+        reason = missing_modules("reference.lbm", "lbmpy")
+        if reason is None:
+            try:
+                _lbm().check_available()
+            except Exception as error:  # LBMUnavailable: no C++ compiler, say so
+                return str(error)
+        return reason
+
+    def resolution_range(self, case: Case) -> tuple[float, float]:
+        """(coarsest, finest) resolution for ``case``: 4 voxels across, and the finest that fits in memory."""
+        from validation.adapters.resources import largest_fitting_resolution
+
+        return 4.0, largest_fitting_resolution(lambda n: estimate_memory_bytes(case, n), 4.0)
+
+    def check(self, case: Case, resolution: float) -> float:
+        """Refuse what this backend cannot run (ValueError naming ``resolution``); return the memory estimate."""
+        if type(case) not in RUNNERS:
+            raise ValueError(f"the lbm backend does not run case {case.cli_name!r}")
+        if not (math.isfinite(resolution) and resolution >= 4):
+            raise ValueError(f"resolution = {resolution!r}: the lbm backend needs at least 4 voxels across")
+        return check_memory(estimate_memory_bytes(case, resolution), f"lbm {case.cli_name} at resolution {resolution:g}")
+
+    def run(self, case: Case, resolution: float) -> dict[str, Any]:
+        self.check(case, resolution)
+        start = time.perf_counter()
+        record = RUNNERS[type(case)].run(case, resolution)
+        record.setdefault("wall_time_s", time.perf_counter() - start)
+        return {**record, **self.accuracy(case, resolution)}
