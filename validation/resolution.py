@@ -22,7 +22,12 @@ from typing import Any
 
 from validation.cases import Case
 
-__all__ = ["Resolution", "Runner", "accuracy_record"]
+__all__ = ["Resolution", "Runner", "accuracy_record", "itself"]
+
+
+def itself(case: Case) -> float:
+    """The per-unit measure of a resolution that is its own measure (cells across the length scale)."""
+    return 1.0
 
 
 @dataclass(frozen=True)

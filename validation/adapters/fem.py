@@ -15,7 +15,7 @@ from validation.beds.correlations import bed_correlations
 from validation.beds.geometry import SEED_PACKING_RESOLUTION, bed_packing
 from validation.beds.packing import packing_from_csv
 from validation.cases import Case, CylinderArray, PackedBed, Pipe, PlanePoiseuille, RectangularDuct, SphereArray
-from validation.resolution import Resolution, Runner
+from validation.resolution import Resolution, Runner, itself
 
 __all__ = ["FEMBackend", "RUNNERS", "estimate_memory_bytes", "fem_bed_packing", "fem_packed_bed", "mesh_cells"]
 
@@ -219,10 +219,6 @@ def _fem_packed_bed(fem: Any, case: PackedBed, mesh_size: float) -> dict[str, An
     return fem_packed_bed(case, mesh_size, fem=fem)
 
 
-def _across(case: Case) -> float:
-    return 1.0
-
-
 #: How each case runs on this backend (``(reference, case, mesh_size) -> record``) and from
 #: which resolution it is resolved: the one table the backend's ``cases`` and defaults come
 #: from. Measured on this machine (docs/targets.md): the c = pi/48 sphere cell at 20 gives
@@ -233,22 +229,22 @@ def _across(case: Case) -> float:
 #: D/dp = 5.2 (docs/2026-12-13-fem-bed.md).
 RUNNERS: dict[type, Runner] = {
     SphereArray: Runner(_fem_sphere_array, Resolution(
-        "elements_across", _across, 20.0, "0.1 % of Zick & Homsy's K",
+        "elements_across", itself, 20.0, "0.1 % of Zick & Homsy's K",
         "docs/targets.md: 0.06 % at 20 elements across the c = pi/48 cell (claim fem-sphere-array-K)")),
     CylinderArray: Runner(_fem_cylinder_array, Resolution(
-        "elements_across", _across, 32.0, "0.2 % of Sangani & Acrivos' F/(mu U)",
+        "elements_across", itself, 32.0, "0.2 % of Sangani & Acrivos' F/(mu U)",
         "docs/targets.md: within 0.02 % at 32 for c = 0.05-0.2 (claims fem-cylinder-array-c*)")),
     PlanePoiseuille: Runner(_fem_plane_poiseuille, Resolution(
-        "elements_across", _across, 8.0, "exact to round-off (P2 velocity holds the parabola)",
+        "elements_across", itself, 8.0, "exact to round-off (P2 velocity holds the parabola)",
         "claim fem-plane-poiseuille-flow-rate, at 8 elements across")),
     RectangularDuct: Runner(_fem_duct, Resolution(
-        "elements_across", _across, 4.0, "1.1e-4 of the flow rate",
+        "elements_across", itself, 4.0, "1.1e-4 of the flow rate",
         "docs/targets.md: within 1.1e-4 of White's series at 4 (claim fem-duct-flow-rate)")),
     Pipe: Runner(_fem_pipe, Resolution(
-        "elements_across", _across, 4.0, "1.1e-4 of the flow rate",
+        "elements_across", itself, 4.0, "1.1e-4 of the flow rate",
         "docs/targets.md: within 1.1e-4 of Hagen-Poiseuille at 4 (claim fem-pipe-flow-rate)")),
     PackedBed: Runner(_fem_packed_bed, Resolution(
-        "elements_per_particle_diameter", _across, 5.0,
+        "elements_per_particle_diameter", itself, 5.0,
         "1 % of k on the finest mesh that fits (6 per d_p: +0.8 %; the 1 % sphere shrink adds about +11 %)",
         "the bed study's FEM at 3-6 elements per d_p (validation.study.instances.BED_STUDY) and "
         "docs/2026-12-13-fem-bed.md: no asymptotic range in the mesh")),

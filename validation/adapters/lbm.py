@@ -28,7 +28,7 @@ from validation.beds.correlations import bed_correlations
 from validation.beds.geometry import SEED_PACKING_RESOLUTION, bed_packing
 from validation.beds.packing import packing_from_csv
 from validation.cases import Case, CylinderArray, PackedBed, Pipe, PlanePoiseuille, RectangularDuct, SphereArray
-from validation.resolution import Resolution, Runner
+from validation.resolution import Resolution, Runner, itself
 
 __all__ = ["LBMBackend", "RUNNERS", "estimate_memory_bytes"]
 
@@ -137,27 +137,23 @@ def _packed_bed(case: PackedBed, resolution: float) -> dict[str, Any]:
             **{k_: v for k_, v in _solver_record(result.lbm).items() if k_ != "voxel_porosity"}}
 
 
-def _per_diameter(case: Case) -> float:
-    return 1.0
-
-
 #: How each case runs on this backend and from which resolution it is resolved (measured in
 #: docs/2026-12-17-lbm.md): the one table the backend's ``cases`` and defaults come from.
 RUNNERS: dict[type, Runner] = {
     SphereArray: Runner(_sphere_array, Resolution(
-        "voxels_per_diameter", _per_diameter, 16.0, "1 % of Zick & Homsy's K",
+        "voxels_per_diameter", itself, 16.0, "1 % of Zick & Homsy's K",
         "docs/2026-12-17-lbm.md: K -0.53 % at 16 voxels per diameter, c = pi/48, Bouzidi walls")),
     CylinderArray: Runner(_cylinder_array, Resolution(
-        "voxels_per_diameter", _per_diameter, 16.0, "0.5 % of Sangani & Acrivos' F/(mu U)",
+        "voxels_per_diameter", itself, 16.0, "0.5 % of Sangani & Acrivos' F/(mu U)",
         "docs/2026-12-17-lbm.md: -0.42 % at 16 voxels per diameter, c = 0.2")),
     PlanePoiseuille: Runner(_plane_poiseuille, Resolution(
-        "voxels_across", _per_diameter, 16.0, "0.2 % of the flow rate",
+        "voxels_across", itself, 16.0, "0.2 % of the flow rate",
         "docs/2026-12-17-lbm.md: second order, flow-rate error 1/(2 n^2) with half-way walls")),
     RectangularDuct: Runner(_duct, Resolution(
-        "voxels_across", _per_diameter, 20.0, "0.3 % of White's flow rate",
+        "voxels_across", itself, 20.0, "0.3 % of White's flow rate",
         "docs/2026-12-17-lbm.md: +0.24 % at 20 voxels across a square duct")),
     Pipe: Runner(_pipe, Resolution(
-        "voxels_across", _per_diameter, 20.0, "0.2 % of Hagen-Poiseuille",
+        "voxels_across", itself, 20.0, "0.2 % of Hagen-Poiseuille",
         "docs/2026-12-17-lbm.md: +0.14 % at 20 voxels across")),
     # not converged at 24 voxels per d_p (the two wall rules 9 % apart): no threshold yet
     PackedBed: Runner(_packed_bed, fallback_resolution=16.0),

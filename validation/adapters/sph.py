@@ -24,7 +24,7 @@ from validation.adapters.resources import check_memory, check_steps, largest_fit
 from validation.adapters.sph_bed import BED_SPH_PARAMETERS, STEADY_TOLERANCE, run_packed_bed
 from validation.beds.geometry import SEED_PACKING_RESOLUTION, check_csv_slice, minimum_periodic_cells
 from validation.cases import Case, CylinderArray, PackedBed, Pipe, PlanePoiseuille, SphereArray, TaylorGreen
-from validation.resolution import Resolution, Runner
+from validation.resolution import Resolution, Runner, itself
 
 
 def _sph():
@@ -241,7 +241,7 @@ RUNNERS: dict[type, Runner] = {
     Pipe: Runner(run_pipe, fallback_resolution=16.0),
     TaylorGreen: Runner(
         run_taylor_green,
-        Resolution("particles_across", lambda case: 1.0, 100.0, "5 % on the decay rate",
+        Resolution("particles_across", itself, 100.0, "5 % on the decay rate",
                    "claim sph-taylor-green-decay-rate (paper tier): within 5 % at 100 across"),
         fallback_resolution=50.0),
     PackedBed: Runner(
