@@ -131,9 +131,10 @@ GCI_LEGEND = (
 )
 
 
-def _gci_row(study) -> pd.DataFrame:
+def _gci_row(study, finest_resolved: bool) -> pd.DataFrame:
     comparison = study.comparison
     return pd.DataFrame([{
+        "finest resolved": "yes" if finest_resolved else "no",
         "convergence": study.convergence_type,
         "order": study.observed_order,
         "finest": study.finest_value,
@@ -163,15 +164,16 @@ def _gci_tables(table: pd.DataFrame) -> tuple[list[tuple[str, pd.DataFrame]], li
         except Exception as error:  # one study failing is reported, the others are kept
             notes.append(f"GCI {title}: {type(error).__name__}: {error}")
             continue
-        tables.append((title, _gci_row(study)))
+        tables.append((title, _gci_row(study, bool(item["resolved"][-1]))))
     try:  # the bed study has no analytic reference: the FEM on the same packing is its reference
         study = figures.bed_study_convergence(table)
     except Exception as error:
         notes.append(f"GCI bed resolution study: {type(error).__name__}: {error}")
     else:
         if study is not None:
+            sph, _ = figures.bed_study_runs(table)
             tables.append(("packed bed D/dp = 5.2 study, sph: permeability (reference: finest FEM, same packing)",
-                           _gci_row(study)))
+                           _gci_row(study, bool(figures.resolved_mask(sph.tail(1)).all()))))
     return tables, notes
 
 

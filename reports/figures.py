@@ -70,6 +70,16 @@ def resolved_mask(rows: pd.DataFrame) -> np.ndarray:
     return rows["resolved"].map(lambda value: value is True or value == 1.0 or value == "True").to_numpy(bool)
 
 
+def resolution_status(row: pd.Series) -> str:
+    """'resolved', 'not resolved' or 'not studied' for one run, from its ``resolved`` field."""
+    value = row.get("resolved") if hasattr(row, "get") else None
+    if value is True or value == 1.0 or value == "True":
+        return "resolved"
+    if value is False or value == 0.0 or value == "False":
+        return "not resolved"
+    return "not studied"
+
+
 def _points(plot: Any, x: Any, y: Any, marker: str, resolved: np.ndarray, label: str, **style: Any) -> None:
     """Points drawn filled where resolved and open where not, one legend entry for each kind present."""
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
@@ -223,7 +233,8 @@ def channel_profile_figure(table: pd.DataFrame) -> Figure | None:
         for backend, group in case_rows.groupby("backend"):
             finest = group.sort_values("resolution").iloc[-1]
             ax.plot(np.asarray(finest["profile_position"]) * 1e6, finest["profile_velocity"],
-                    _MARKERS.get(backend, "^"), ms=3, label=f"{backend}, resolution {finest['resolution']:g}")
+                    _MARKERS.get(backend, "^"), ms=3,
+                    label=f"{backend}, resolution {finest['resolution']:g} ({resolution_status(finest)})")
         try:
             from validation.references import reference_profile
 
@@ -367,8 +378,8 @@ def bed_darcy_figure(table: pd.DataFrame) -> Figure | None:
         g = np.asarray(row["darcy_pressure_gradient"], dtype=float)
         color = f"C{number % 10}"
         ax.plot(u * 1e3, g * 1e-3, "o", color=color,
-                label=f"D/dp = {row['param_diameter_ratio']:g} ({row['backend']}, n = {row['resolution']:g}), "
-                      f"R^2 = {row['darcy_r2']:.4f}")
+                label=f"D/dp = {row['param_diameter_ratio']:g} ({row['backend']}, n = {row['resolution']:g}, "
+                      f"{resolution_status(row)}), R^2 = {row['darcy_r2']:.4f}")
         line = np.array([0.0, u.max()])
         ax.plot(line * 1e3, row["darcy_slope"] * line * 1e-3, "--", color=color, lw=0.8)
     ax.set_xlabel("superficial velocity U [mm/s]")
@@ -408,7 +419,8 @@ def bed_profile_figure(table: pd.DataFrame) -> Figure | None:
     handles = ax.get_legend_handles_labels()
     handles2 = ax2.get_legend_handles_labels()
     ax.legend(handles[0] + handles2[0], handles[1] + handles2[1], fontsize=7, loc="upper right")
-    ax.set_title(f"D/dp = {row['param_diameter_ratio']:g} ({row['backend']}, n = {row['resolution']:g}): "
+    ax.set_title(f"D/dp = {row['param_diameter_ratio']:g} ({row['backend']}, n = {row['resolution']:g}, "
+                 f"{resolution_status(row)}): "
                  "porosity and velocity against wall distance (seed Fig. 8)", fontsize=9)
     return fig
 

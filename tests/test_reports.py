@@ -320,3 +320,9 @@ def test_bed_captions_quote_the_numbers_of_the_table_they_describe():
     caption = build._caption(build.BED_STUDY_TITLE, table)
     assert "2.89 x at 32 across (d_p = 6.2 h)" in caption and "1.03 x at 80 across (d_p = 15.4 h)" in caption
     assert "no SPH and FEM runs" in build._caption(build.BED_STUDY_TITLE, table[table["backend"] == "sph"])
+
+
+def test_every_run_label_says_whether_it_is_resolved():
+    assert [figures.resolution_status(pd.Series({"resolved": v})) for v in (True, False, None)] == \
+        ["resolved", "not resolved", "not studied"]
+    assert figures.resolution_status(pd.Series({"K": 1.0})) == "not studied"
