@@ -289,3 +289,14 @@ def test_packed_tube_axis_and_porosity():
     # measured 0.245 R^2 / 8
     assert 0.0 < result.permeability < 0.5 * radius**2 / 8.0
     assert abs(result.lbm.velocity[..., :2]).max() > 0  # flow goes around the sphere
+
+
+def test_an_lbm_run_leaves_the_process_floating_point_alone():
+    # pystencils' default -Ofast links crtfastmath.o, which sets flush-to-zero for the whole
+    # process (reference.lbm.solver._compile_without_fast_math); a subnormal must survive
+    pytest.importorskip("lbmpy")
+    from reference.lbm import lbm_plane_channel
+
+    lbm_plane_channel(1e-3, 4)
+    tiny = np.array([1e-310])
+    assert (tiny * 1.0)[0] == 1e-310 and np.nextafter(0.0, 1.0) > 0.0

@@ -240,6 +240,33 @@ def _free_size_kernel(dim, n_threads):
 
 
 @lru_cache(maxsize=None)
+def _compile_without_fast_math() -> None:
+    """Make pystencils compile its C++ kernels at -O3 instead of its default -Ofast.
+
+    -Ofast implies -ffast-math, and g++ then links crtfastmath.o into each kernel module,
+    whose loading switches the whole process's floating point to flush-to-zero and
+    denormals-are-zero: every FEM, SPH or scipy computation that runs later in the same
+    process (a campaign worker, the test session) computes in another arithmetic. Measured
+    here: after the LBM tests had run, scipy's cKDTree.query_pairs in reference.periodic
+    segfaulted in one pytest session and grew to 24 GB in another. pystencils 2.0 has no
+    setting for the default optimisation level, so its default compiler factory is wrapped
+    (once); the flags are part of pystencils' module cache key, so no -Ofast module is
+    reused. The LBM costs a few per cent of speed for it.
+    """
+    from pystencils.jit.cpu import compiler_info
+
+    default = compiler_info.CompilerInfo.get_default
+    if getattr(default, "without_fast_math", False):
+        return
+
+    def get_default(**kwargs):
+        kwargs.setdefault("optlevel", "3")
+        return default(**kwargs)
+
+    get_default.without_fast_math = True
+    compiler_info.CompilerInfo.get_default = staticmethod(get_default)
+
+
 def _step_class():
     """lbmpy's LatticeBoltzmannStep without its macroscopic getter and setter kernels.
 
@@ -248,6 +275,8 @@ def _step_class():
     generated and compiled for every box shape (about 60 % of the set-up time of a
     small run here), are not built."""
     from lbmpy.lbstep import LatticeBoltzmannStep
+
+    _compile_without_fast_math()
 
     class _Step(LatticeBoltzmannStep):
         def _compile_macroscopic_setter_and_getter(self):
