@@ -53,6 +53,9 @@ WATER_DENSITY = 1000.0  # kg m^-3
 
 SIMPLE_CUBIC_CLOSE_PACKING = math.pi / 6.0  # spheres touching in a cubic cell
 SQUARE_CLOSE_PACKING = math.pi / 4.0  # cylinders touching in a square cell
+#: The start-up transient (over the steady centreline velocity) below which a steady solver
+#: answers a plane-Poiseuille case (PlanePoiseuille.require_steady).
+STEADY_TRANSIENT_TOLERANCE = 1e-4
 #: D/d_p of the beds the whole pipeline runs: the range of the packing generator
 #: (validation.beds.packing.random_packing), the seed's 5.2-15.1 inside it.
 PACKED_BED_DIAMETER_RATIO_RANGE = (3.0, 20.0)
@@ -321,6 +324,32 @@ class PlanePoiseuille(Case):
     )
     viscosity: float = _viscosity()
     density: float = _density()
+
+    def start_up_transient(self) -> float:
+        """The start-up transient left at ``time``, over the steady centreline velocity.
+
+        The slowest mode of the start-up series decays as exp(-pi^2 nu t / H^2) from
+        32 / pi^3 of the steady centreline velocity (Morris, Fox & Zhu 1997, first term).
+
+        >>> PlanePoiseuille(time=5.0).start_up_transient() < 1e-20
+        True
+        """
+        return 32.0 / math.pi**3 * math.exp(-math.pi**2 * self.kinematic_viscosity * self.time
+                                            / self.channel_height**2)
+
+    def require_steady(self, backend: str, tolerance: float | None = None) -> None:
+        """Refuse, naming ``time``, a steady solver's run of a start-up not yet steady to ``tolerance``.
+
+        ``tolerance``: default :data:`STEADY_TRANSIENT_TOLERANCE`.
+        """
+        tolerance = STEADY_TRANSIENT_TOLERANCE if tolerance is None else tolerance
+        transient = self.start_up_transient()
+        if transient > tolerance:
+            raise ValueError(
+                f"time = {self.time:g} s is too early for the {backend} backend, which solves steady flow: with "
+                f"channel_height = {self.channel_height:g} m, viscosity = {self.viscosity:g} Pa s and density = "
+                f"{self.density:g} kg/m^3 the start-up transient is {transient:.2g} of the steady velocity "
+                f"(> {tolerance:g}): use a later time")
 
     cli_name: ClassVar[str] = "plane-poiseuille"
     quantities: ClassVar[tuple[str, ...]] = ("flow_rate", "max_velocity", "velocity_error")

@@ -12,17 +12,11 @@ from validation.adapters.availability import missing_modules
 from validation.adapters.fields import save_fields
 from validation.adapters.resources import check_memory, largest_fitting_resolution
 from validation.beds.correlations import bed_correlations
-from validation.beds.geometry import SEED_PACKING_RESOLUTION, bed_packing
-from validation.beds.packing import packing_from_csv
+from validation.beds.geometry import SEED_PACKING_RESOLUTION, case_packing
 from validation.cases import Case, CylinderArray, PackedBed, Pipe, PlanePoiseuille, RectangularDuct, SphereArray
 from validation.resolution import Resolution, Runner, itself
 
 __all__ = ["FEMBackend", "RUNNERS", "estimate_memory_bytes", "fem_bed_packing", "fem_packed_bed", "mesh_cells"]
-
-
-# Start-up Poiseuille: the slowest mode decays as exp(-pi^2 nu t / H^2) from 32/pi^3 of
-# the steady centreline velocity (Morris, Fox & Zhu 1997, eq. 21, first term).
-STEADY_TRANSIENT_TOLERANCE = 1e-4
 
 
 def _solver_record(result: Any) -> dict[str, Any]:
@@ -94,20 +88,8 @@ def _channel_record(result: Any) -> dict[str, Any]:
     }
 
 
-def _check_steady(case: PlanePoiseuille) -> None:
-    """Refuse a start-up whose transient has not decayed below STEADY_TRANSIENT_TOLERANCE (naming ``time``)."""
-    transient = 32.0 / math.pi**3 * math.exp(-math.pi**2 * case.kinematic_viscosity * case.time
-                                             / case.channel_height**2)
-    if transient > STEADY_TRANSIENT_TOLERANCE:
-        raise ValueError(
-            f"time = {case.time:g} s is too early for the fem backend, which solves steady flow: with "
-            f"channel_height = {case.channel_height:g} m, viscosity = {case.viscosity:g} Pa s and density = "
-            f"{case.density:g} kg/m^3 the start-up transient is {transient:.2g} of the steady velocity "
-            f"(> {STEADY_TRANSIENT_TOLERANCE:g}): use a later time")
-
-
 def _fem_plane_poiseuille(fem: Any, case: PlanePoiseuille, mesh_size: float) -> dict[str, Any]:
-    _check_steady(case)
+    case.require_steady("fem")
     result = fem.solve_plane_channel(case.channel_height, mesh_size, viscosity=case.viscosity,
                                      body_force_density=case.density * case.body_force)
     save_fields(result, "fem-plane-poiseuille")
@@ -150,20 +132,8 @@ FEM_BED_CONTACT_REFINEMENT = 4.0
 
 
 def fem_bed_packing(case: PackedBed, packing_resolution: float = FEM_BED_PACKING_RESOLUTION) -> tuple[Any, str]:
-    """The packing the FEM bed is meshed on, and a note saying which.
-
-    A CSV bed is used as it is (its own length: FEM has no particle spacing to round to);
-    a generated bed is :func:`validation.beds.geometry.bed_packing` at ``packing_resolution``
-    SPH particles across D, i.e. the same packing and slice length as that SPH run.
-    """
-    if case.sphere_centres_csv:
-        packing = packing_from_csv(case.sphere_centres_csv)
-        if not math.isclose(packing.tube_diameter, case.bed_diameter, rel_tol=1e-9):
-            raise ValueError(f"sphere_centres_csv tube diameter {packing.tube_diameter:g} m differs from "
-                             f"bed_diameter = {case.bed_diameter:g} m")
-        return packing, f"CSV bed, length {packing.length / packing.mean_particle_diameter:.3g} dp"
-    geometry = bed_packing(case, int(round(packing_resolution)))
-    return geometry.packing, f"the SPH packing at {packing_resolution:g} across D: {geometry.length_note}"
+    """The packing the FEM bed is meshed on, and a note saying which (:func:`validation.beds.geometry.case_packing`)."""
+    return case_packing(case, packing_resolution)
 
 
 def fem_packed_bed(case: PackedBed, mesh_size: float, packing_resolution: float = FEM_BED_PACKING_RESOLUTION,
@@ -320,7 +290,7 @@ class FEMBackend:
     scaled to the case's superficial velocity (from its Reynolds number): K and
     F/(mu U) do not depend on Re here. The plane-Poiseuille case is steady only: a
     case whose start-up transient has not decayed below
-    :data:`STEADY_TRANSIENT_TOLERANCE` of the steady velocity is refused.
+    :data:`validation.cases.STEADY_TRANSIENT_TOLERANCE` of the steady velocity is refused.
     """
 
     name = "fem"
@@ -356,7 +326,7 @@ class FEMBackend:
         if not (isinstance(resolution, (int, float)) and math.isfinite(resolution) and resolution >= 1):
             raise ValueError(f"resolution must be >= 1 (mesh size at most the length scale), got {resolution!r}")
         if isinstance(case, PlanePoiseuille):
-            _check_steady(case)
+            case.require_steady("fem")
         return check_memory(estimate_memory_bytes(case, resolution),
                             f"fem {case.cli_name} at resolution {resolution:g}")
 

@@ -12,7 +12,7 @@ at 8 / 12 / 16 / 24 voxels per diameter, against +4.1 / +2.2 / +3.0 / +1.1 % wit
 half-way bounce-back); half-way bounce-back in beds, where it converges faster (D/dp =
 5.2: k 1.93 / 1.71 / 1.64 / 1.62e-12 m^2 at 8-24 per d_p, Bouzidi 2.41 / 2.00 / 1.86 /
 1.77e-12: docs/2026-12-17-lbm.md). A bed is the packing the FEM meshes
-(:func:`validation.adapters.fem.fem_bed_packing`), spheres not shrunk.
+(:func:`validation.beds.geometry.case_packing`), spheres not shrunk.
 """
 
 from __future__ import annotations
@@ -25,16 +25,11 @@ from validation.adapters.availability import missing_modules
 from validation.adapters.fields import save_fields
 from validation.adapters.resources import check_memory
 from validation.beds.correlations import bed_correlations
-from validation.beds.geometry import SEED_PACKING_RESOLUTION, bed_packing
-from validation.beds.packing import packing_from_csv
+from validation.beds.geometry import case_packing
 from validation.cases import Case, CylinderArray, PackedBed, Pipe, PlanePoiseuille, RectangularDuct, SphereArray
 from validation.resolution import Resolution, Runner, itself
 
 __all__ = ["LBMBackend", "RUNNERS", "estimate_memory_bytes"]
-
-#: Start-up Poiseuille: the slowest mode decays as exp(-pi^2 nu t / H^2) from 32/pi^3 of the
-#: steady centreline velocity (Morris, Fox & Zhu 1997); a steady solver answers only below this.
-STEADY_TRANSIENT_TOLERANCE = 1e-4
 
 #: Bytes per lattice cell of a D3Q19 double-precision run with two PDF grids and its fields
 #: (reference.lbm.solver.bytes_per_cell(3)), used before lbmpy is imported.
@@ -88,11 +83,7 @@ def _channel_record(result: Any, name: str) -> dict[str, Any]:
 
 
 def _plane_poiseuille(case: PlanePoiseuille, resolution: float) -> dict[str, Any]:
-    transient = 32.0 / math.pi**3 * math.exp(-math.pi**2 * case.kinematic_viscosity * case.time
-                                             / case.channel_height**2)
-    if transient > STEADY_TRANSIENT_TOLERANCE:
-        raise ValueError(f"the lbm backend solves steady flow; at time = {case.time:g} s the start-up transient is "
-                         f"{transient:.2g} of the steady velocity (> {STEADY_TRANSIENT_TOLERANCE:g}): use a later time")
+    case.require_steady("lbm")
     result = _lbm().lbm_plane_channel(case.channel_height, int(round(resolution)), viscosity=case.viscosity,
                                       body_force_density=case.density * case.body_force)
     return _channel_record(result, "lbm-plane-poiseuille")
@@ -110,17 +101,8 @@ def _pipe(case: Pipe, resolution: float) -> dict[str, Any]:
     return _channel_record(result, "lbm-pipe")
 
 
-def _bed_packing(case: PackedBed) -> tuple[Any, str]:
-    # the FEM's packing (validation.adapters.fem.fem_bed_packing), without importing the FEM adapter
-    if case.sphere_centres_csv:
-        packing = packing_from_csv(case.sphere_centres_csv)
-        return packing, f"CSV bed, length {packing.length / packing.mean_particle_diameter:.3g} dp"
-    geometry = bed_packing(case, int(round(SEED_PACKING_RESOLUTION)))
-    return geometry.packing, f"the SPH packing at {SEED_PACKING_RESOLUTION:g} across D: {geometry.length_note}"
-
-
 def _packed_bed(case: PackedBed, resolution: float) -> dict[str, Any]:
-    packing, note = _bed_packing(case)
+    packing, note = case_packing(case)
     dp = packing.mean_particle_diameter
     porosity = packing.porosity()
     result = _lbm().lbm_packed_tube(0.5 * packing.tube_diameter, packing.length, packing.centres, packing.radii,

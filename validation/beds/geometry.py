@@ -17,7 +17,7 @@ import numpy as np
 from validation.beds.packing import packing_from_csv, random_packing
 from validation.cases import PackedBed
 
-__all__ = ["BedGeometry", "SEED_PACKING_RESOLUTION", "bed_packing", "check_csv_slice", "minimum_periodic_cells"]
+__all__ = ["BedGeometry", "SEED_PACKING_RESOLUTION", "bed_packing", "case_packing", "check_csv_slice", "minimum_periodic_cells"]
 
 #: Particles across the bed diameter of the seed's beds: L0 = 6.25 um in D = 200 um
 #: (Navvab Kashani et al., Table 2). The SPH backend's default for a bed, and the lattice
@@ -101,3 +101,21 @@ def bed_packing(case: PackedBed, n_across: int) -> BedGeometry:
     spheres = np.column_stack([packing.centres[:, 0] + half, packing.centres[:, 1] + half,
                                packing.centres[:, 2], packing.radii])
     return BedGeometry(packing, spheres, diameter, length, spacing, note)
+
+
+def case_packing(case: PackedBed, packing_resolution: float = SEED_PACKING_RESOLUTION) -> tuple[Any, str]:
+    """The packing a mesh or a lattice of ``case`` is built on, and a note saying which.
+
+    The FEM and the LBM see the same spheres: a CSV bed as it is (its own length; a mesh or
+    a lattice has no particle spacing to round to), a generated bed as :func:`bed_packing`
+    at ``packing_resolution`` SPH particles across D, i.e. the packing and slice length of
+    that SPH run (SPH's default for a bed, the seed's 32 across).
+    """
+    if case.sphere_centres_csv:
+        packing = packing_from_csv(case.sphere_centres_csv)
+        if not math.isclose(packing.tube_diameter, case.bed_diameter, rel_tol=1e-9):
+            raise ValueError(f"sphere_centres_csv tube diameter {packing.tube_diameter:g} m differs from "
+                             f"bed_diameter = {case.bed_diameter:g} m")
+        return packing, f"CSV bed, length {packing.length / packing.mean_particle_diameter:.3g} dp"
+    geometry = bed_packing(case, int(round(packing_resolution)))
+    return geometry.packing, f"the SPH packing at {packing_resolution:g} across D: {geometry.length_note}"
