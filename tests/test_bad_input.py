@@ -113,11 +113,21 @@ def test_unwritable_cache_directory_is_refused_before_any_run(fake, tmp_path):
     assert fake.calls == 0
 
 
-@pytest.mark.skipif(os.geteuid() == 0, reason="root writes into read-only directories")
-def test_read_only_cache_directory_is_refused_before_any_run(fake, tmp_path):
+def test_read_only_cache_directory_is_refused_before_any_run(fake, tmp_path, monkeypatch):
+    # root writes through permission bits, so the folder is made to refuse as a read-only
+    # file system would: the probe file cannot be created in it
+    from validation import preflight
+
     cache = tmp_path / "cache"
     cache.mkdir()
-    cache.chmod(0o500)
+    real = preflight.tempfile.NamedTemporaryFile
+
+    def refuse(*args, dir=None, **kwargs):
+        if dir is not None and Path(dir) == cache:
+            raise PermissionError(13, "Read-only file system")
+        return real(*args, dir=dir, **kwargs)
+
+    monkeypatch.setattr(preflight.tempfile, "NamedTemporaryFile", refuse)
     with pytest.raises(ValueError, match="cache"):
         run_campaign([RunSpec(SphereArray(), "fake", 4.0)], executor=_threads(), cache_dir=cache, progress=False,
                      backends={"fake": fake}, version="v")
@@ -273,10 +283,11 @@ def test_pool_workers_die_when_the_parent_is_killed(tmp_path):
     try:
         workers = [psutil.Process(int(p)) for p in parent.stdout.readline().split()]
         assert len(workers) == 2
-        tracker = [c for c in psutil.Process(parent.pid).children() if c.pid not in {w.pid for w in workers}]
+        resource_tracker = [c for c in psutil.Process(parent.pid).children()
+                            if c.pid not in {w.pid for w in workers}]
         os.kill(parent.pid, signal.SIGKILL)
         parent.wait(10)
-        _, alive = psutil.wait_procs(workers + tracker, timeout=10)
+        _, alive = psutil.wait_procs(workers + resource_tracker, timeout=10)
         assert not alive, f"still running after the parent was killed: {alive}"
     finally:
         if parent.poll() is None:
