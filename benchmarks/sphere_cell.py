@@ -31,7 +31,7 @@ spread of the PPE iterations of the first steps.
 
 Observed order of the error 2.0-2.2 (12 -> 16 -> 24 -> 32); Richardson with order 2
 from n = 24 and 32 gives K = 2.844, 0.07 % from 2.8419. Before the lattice relaxation
-(session 1) n = 12 and 16 gave 2.27 and 2.31. The traction-integrated drag is 0.592 / 0.691 /
+was added (this benchmark's first run) n = 12 and 16 gave 2.27 and 2.31. The traction-integrated drag is 0.592 / 0.691 /
 0.797 / 0.849 of the force balance at n = 12 / 16 / 24 / 32: a first-order discretisation
 error of the stresses at the wall (orders 0.97-1.04; Richardson with order 1 from 24 and 32
 gives 1.002; tests/test_sph_sphere_traction.py), so the pressure share, read off it, carries

@@ -254,7 +254,7 @@ def _die_with_parent(parent: int) -> None:
     """Worker initializer: end this worker once the process ``parent`` that started it is gone.
 
     A campaign killed with SIGKILL cannot shut its pool down: its workers (each with the
-    solvers loaded, ~265 MB) and, through their pipes, multiprocessing's resource tracker
+    solvers loaded) and, through their pipes, multiprocessing's resource tracker
     would run on. A daemon thread looks at the parent pid every PARENT_POLL_S seconds
     and exits the process when it has changed (the orphan was re-parented). Not Linux's
     PR_SET_PDEATHSIG: it fires when the parent *thread* that started the worker ends,

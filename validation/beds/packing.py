@@ -13,37 +13,11 @@ them the same way:
   Figure 8), from the exact volume of each sphere inside coaxial cylinders.
 - :func:`packing_from_csv`: bring your own bed (columns ``x,y,z,r`` in m).
 
-Choice of algorithm
--------------------
-The packings come from the event-driven Lubachevsky-Stillinger (LS) algorithm
-(Lubachevsky & Stillinger 1990, J. Stat. Phys. 60, 561) as implemented in the
-``spheropack`` package (C++ core): hard spheres start as points at random positions
-with random velocities, move ballistically, collide elastically and grow until they
-jam.  It packs in a cylinder periodic along its axis, it is exact (no overlaps at all,
-the wall is a true curved wall) and fast enough: ~2100 spheres (D/dp = 15.1, L = 10 dp)
-in 64-71 s for the two runs of :func:`random_packing` (2-core machine shared with other
-jobs, load ~6; ~1000 spheres at D/dp = 10.4 in 23-38 s).
-Measured by ``benchmarks/packing.py`` (seeds 1-3):
-
-- mean porosity within 0.011 of Foumeny (seed eq 7) at D/dp = 5.2, 10.4, 15.1 for
-  L = 10 dp (0.424, 0.388, 0.381 against 0.416, 0.394, 0.390), within 0.024 for the
-  seed's 2.2 dp cells; Benyahia-O'Neill and Dixon lie 0.00-0.03 above the LS beds;
-- radial profile 1 at the wall, first minimum 0.18-0.26 at 0.51-0.57 dp (de Klerk
-  0.25 at 0.59 dp, Mueller 0.165-0.19 at 0.53-0.57 dp), second minimum 0.82-0.90 dp
-  further in (de Klerk's period 0.87 dp);
-- damping: at D/dp = 15.1 the swing of the seed-averaged profile stays below +-0.05
-  beyond 3.5 dp from the wall (Mueller and de Klerk: 2.6-2.8 dp by the same measure),
-  so the wall ordering of LS beds decays a little slower than in the measured beds.
-
-That is why we use it rather than writing a force-biased or drop-and-roll code of
-our own.
-
-LS jams at random close packing: the core of the bed (farther than 2 dp from the wall)
-has a porosity of 0.355-0.365 (measured at D/dp = 10.4 and 15.1, L = 10 dp), at the
-dense end of real beds (0.36-0.40; Mueller's bulk value is 0.386 at D/dp = 10.4).  The
-mean porosity, wall region included, matches the correlations (see above).
-Periodic lengths of ~2 dp (the seed's 2.2 dp cell) order the bed and lower its
-porosity by ~0.01 (D/dp = 10.4, 15.1) against L = 10 dp.
+The packings come from the event-driven Lubachevsky-Stillinger algorithm (Lubachevsky &
+Stillinger 1990, J. Stat. Phys. 60, 561) of the ``spheropack`` package: exact (no overlaps,
+a true curved wall), periodic along the tube axis. How its beds compare with the porosity
+correlations and radial profiles, and what it costs, is in ``docs/2026-12-17-packing.md``
+(measured with ``benchmarks/packing.py``).
 """
 
 from __future__ import annotations

@@ -263,7 +263,7 @@ def claim_bed_porosity(table: pd.DataFrame) -> Claim:
     statement = ("The mean porosity of the quick-tier packing (D/dp = 5.2) matches Foumeny's correlation "
                  "(seed eq 7)")
     tolerance = 0.06
-    source = ("validation/beds/packing.py (benchmarks/packing.py, seeds 1-3): LS packings within 0.024 of Foumeny "
+    source = ("docs/2026-12-17-packing.md (benchmarks/packing.py, seeds 1-3): LS packings within 0.024 of Foumeny "
               "for the seed's 2.2 dp cells, i.e. 6 % at D/dp = 5.2")
     reference = mean_porosity_foumeny(QUICK_BED.diameter_ratio)
     rows, ok = _bed_rows(table, (QUICK_BED,), QUICK_BED_RESOLUTION)

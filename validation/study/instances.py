@@ -1,7 +1,7 @@
 """The study's named cases and sweeps: each defined once, imported by the tiers, claims and figures.
 
-The seed is Navvab Kashani et al. (SPH of micro-packed beds; ``../shared/seed/`` beside the
-repository). Claims match runs on exact case parameters, so a case instance written out
+The seed is the SPH study of micro-packed beds by Navvab Kashani, Elekaei, Zivkovic, Zhang
+and Biggs (cited in ``CITATION.cff``). Claims match runs on exact case parameters, so a case instance written out
 twice could drift and turn a claim into "not evaluated" without a word: every instance the
 tiers run and the claims and figures read is here.
 """
