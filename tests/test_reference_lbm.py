@@ -297,11 +297,12 @@ def test_packed_bed_permeability_barely_depends_on_the_relaxation_rate(lbm_avail
     from reference.lbm.cases import packed_tube_relaxation_rate
     from validation.beds.packing import packing_from_csv
 
-    # the quick bed's 52 spheres (D/dp = 5.2), 8 voxels per d_p, half-way walls: at omega = 1
-    # and at the beds' default (1.516 here).  Measured (docs/2026-12-17-lbm.md, "Steady state
-    # of a bed"): k +0.16 % (1.92848 -> 1.93157e-12 m^2) in 2980 and 700 steps.  The issue asks
-    # for 0.5 % or better; unlike the sphere array (1e-8) a bed is not exactly omega-free, so
-    # the change is pinned from both sides: a rule that silently kept omega = 1 gives 0.
+    # the example bed's spheres (D/dp = 5.2), 8 voxels per d_p, half-way walls: at omega = 1
+    # and at the beds' default (~1.5).  A bed carries a period-2 mode; the k of one step
+    # moved by 0.19-0.58 % between omega 1 and 1.5, the mean of two successive steps (what
+    # solve_lbm measures) by 6e-7 at steady state (docs/2026-12-17-lbm.md, "A period-2
+    # mode": 2.146706 / 2.146707e-12 m^2).  Bound: twice the steady tolerance (1e-6) of each
+    # run plus that 6e-7, rounded up to 5e-6; the one-step value fails it by 400 times.
     packing = packing_from_csv(Path(__file__).parent.parent / "examples" / "bed-dp5.2.csv")
 
     def run(omega):
@@ -314,6 +315,6 @@ def test_packed_bed_permeability_barely_depends_on_the_relaxation_rate(lbm_avail
     default = packed_tube_relaxation_rate(packing.d_ratio, voxels)
     assert fast.omega_even == pytest.approx(default, rel=1e-12) and fast.omega_even > 1.4
     change = fast.permeability / plain.permeability - 1.0
-    assert 0.0005 < change < 0.005, change
-    # and the point of the rule: the steps (measured 700 against 2980)
+    assert abs(change) < 5e-6, change
+    # and the point of the rule: fewer steps
     assert fast.steps < 0.5 * plain.steps, (fast.steps, plain.steps)

@@ -27,6 +27,7 @@ from functools import lru_cache
 import numpy as np
 
 from .geometry import Solids, count_boundary_links, hydraulic_diameter, link_wall_distances, voxelise
+from .steady import SteadyStateMonitor
 
 #: TRT magic parameter Lambda = (1/w_even - 1/2)(1/w_odd - 1/2); 3/16 puts half-way
 #: bounce-back walls exactly half-way for Poiseuille flow (Ginzburg & d'Humieres 2003).
@@ -375,13 +376,16 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         O(Re^2) in a symmetric array, is then ~1e-5 or less).  The result reports
         ``reynolds_number`` = max speed x l / nu.
     tolerance : float
-        Steady when the flow rate changes by less than this (relative) over one
-        check and the geometric extrapolation of the remaining change (from the
-        ratio of the last two changes) is below it too.
+        Relative change of the flow rate still to come that is allowed: the change over
+        the last half of the run, summed as a geometric series over doublings of the
+        run's length, once the flow rate has moved monotonically over its last three
+        quarters (:class:`~reference.lbm.steady.SteadyStateMonitor`, which explains why:
+        a bed's approach is a power-law-like tail, not one exponential).
     check_interval : int or None
-        Steps between checks; default half the Darcy time k / (nu eps) of the
-        permeability guess (at least 20 steps).  The stopping test extrapolates the
-        geometric decay, so the interval sets the cost of checking, not the accuracy.
+        First number of steps between checks; default half the Darcy time
+        k / (nu eps) of the permeability guess (at least 20 steps); later checks are
+        steps / 32 apart when that is larger.  It sets the cost of checking, not the
+        accuracy; the result's ``check_interval`` is the last one.
     max_steps : int
         Cap; :class:`LBMNotSteady` when reached before steady state.
     n_threads : int
@@ -518,16 +522,32 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         u = pdfs @ stencil - 0.5 * force_lu
         return u.reshape(shape + (dim,)), rho.reshape(shape)
 
+    def two_step_fields():
+        # The mean of two successive steps.  A packed tube with half-way walls carries a
+        # period-2 mode that does not decay: the flow rate alternates between two steady
+        # values, 0.19 % apart at D/d_p = 5.2, 8 voxels per d_p, omega 1.5 (0.58 % at
+        # omega 1, 1.1 % at 0.7), in a pattern alternating cell by cell along the tube.
+        # Their mean is the same at omega 0.7-1.6 to 3e-6, where the value after an even
+        # number of steps moved by 0.5 %: this was the beds' omega dependence
+        # (docs/2026-12-17-lbm.md, "A period-2 mode").  The arrays and channels show none.
+        u_now, rho_now = fields()
+        t0 = time.perf_counter()
+        step.run(1)
+        elapsed = time.perf_counter() - t0
+        u_next, rho_next = fields()
+        return 0.5 * (u_now + u_next), 0.5 * (rho_now + rho_next), elapsed
+
+    monitor = SteadyStateMonitor(tolerance=tolerance, interval=max(2, check_interval))
     steps = 0
     loop_time = 0.0
-    history = []
-    change = math.inf
+    interval = monitor.interval
     while True:
         t0 = time.perf_counter()
-        step.run(check_interval)
+        step.run(interval - 1)
         loop_time += time.perf_counter() - t0
-        steps += check_interval
-        u, rho = fields()
+        steps += interval
+        u, rho, elapsed = two_step_fields()
+        loop_time += elapsed
         flow = float(u[..., flow_axis][fluid].sum())
         if not math.isfinite(flow):
             raise LBMUnstable(f"non-finite velocity after {steps} steps")
@@ -536,17 +556,15 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
             raise LBMUnstable(f"max lattice speed {speed_max:.3g} > 0.1 after {steps} steps "
                               f"(Mach limit); lower target_velocity or give a smaller "
                               f"permeability_guess")
-        history.append(flow)
-        if len(history) >= 3:
-            change = abs(history[-1] - history[-2]) / abs(history[-1])
-            previous = abs(history[-2] - history[-3])
-            ratio = min(abs(history[-1] - history[-2]) / previous, 0.99) if previous > 0 else 0.0
-            if change < tolerance and change * ratio / (1.0 - ratio) < tolerance:
-                break
+        decision = monitor.add(steps, flow)
+        change = decision.change
+        if decision.steady:
+            break
         if steps >= max_steps:
             raise LBMNotSteady(
-                f"flow rate still changing by {change:.2e} per {check_interval} steps after "
+                f"flow rate still changing by {change:.2e} per {interval} steps after "
                 f"{steps} steps (tolerance {tolerance:g}); raise max_steps")
+        interval = decision.interval
 
     mass_drift = float(rho[fluid].sum() / n_fluid - 1.0)
     if abs(mass_drift) > max_mass_drift:
@@ -572,11 +590,11 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         omega_odd=float(omega_odd), lattice_viscosity=nu_lu, lattice_force=g_lu,
         max_lattice_velocity=speed_max, reynolds_number=speed_max * length / nu_lu,
         mass_drift=mass_drift, steps=steps,
-        check_interval=int(check_interval), steady_change=change,
+        check_interval=int(interval), steady_change=change,
         mlups=fluid.size * steps / loop_time / 1e6,
         wall_time_s=time.perf_counter() - start, memory_estimate_bytes=estimate,
         n_threads=int(n_threads), velocity=u * scale, solid=inner_solid,
-        flow_history=tuple(zip(range(check_interval, steps + 1, check_interval), history)))
+        flow_history=tuple(zip(monitor.steps, monitor.flows)))
 
 
 __all__ = ["LBMResult", "LBMUnavailable", "LBMNotSteady", "LBMUnstable", "Solids",

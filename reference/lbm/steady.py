@@ -1,0 +1,159 @@
+"""When a lattice-Boltzmann run has reached its steady state, from its flow-rate history.
+
+A run from rest approaches its steady flow rate Q through decaying modes.  In a packed bed
+the approach is not one exponential: on the D/d_p = 5.2 bed (8 voxels per d_p, half-way
+walls, omega 1.50) the change of Q over successive equal intervals shrank by about the same
+factor, 0.75-0.81, whether the interval was 40 or 1280 steps, i.e. a tail close to a power
+law t^-a with a ~ 0.5 (a spread of slow modes), and Q was still 1e-5 short of its limit
+where the earlier test (one change and one ratio of changes, an exponential assumed) had
+stopped (docs/2026-12-17-lbm.md, "The steady-state test").
+
+:class:`SteadyStateMonitor` therefore compares the run with itself in logarithmic time.
+At a check at step t it takes the change of Q over the second half of the run, d2 = Q(t) -
+Q(t/2), and over the quarter before, d1 = Q(t/2) - Q(t/4).  A tail t^-a gives d2 / d1 = rho
+= 2^-a at every t, and the change still to come is d2 rho / (1 - rho) exactly (a geometric
+series over doublings of t); an exponential gives a rho that falls with t, and the same
+sum overestimates what is left.  The same sum over the run's last two quarters, [t/2,
+3t/4] and [3t/4, t], is exact for an exponential and low for a power law; the larger of the
+two is the change taken to be still to come.  Both are needed: on the D/d_p = 5.2 bed the
+first alone stopped at step 280, where the fast start-up made d1 large and rho 0.04, while
+4.6e-5 of Q was still to come (the tail's per-check ratio there was already 0.77).  The run
+is steady when that change is below the tolerance, provided that
+
+* Q moved monotonically over [t/4, t] (each half's range no wider than its net change,
+  give or take the floor below): an overshoot followed by a creep of the other sign, or a
+  wave of the lattice fluid, is not a tail that can be summed;
+* the changes have one sign and both ratios are <= ``max_ratio`` (0.9: a tail t^-a with
+  a <= 0.15 is too slow for the sum to be trusted, and the run goes on until ``max_steps``);
+
+or when Q stayed within ``noise_fraction`` x tolerance over the whole second half (the
+floor: at steady state to round-off the changes have no sign).
+
+The checks are ``interval`` steps apart at first and t / 32 apart later, so checking costs
+a bounded share of the run at any length.  What no sampled test sees: a mode whose period
+is a multiple of the check interval (aliasing), or a mode slower than the run so far.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+__all__ = ["SteadyStateMonitor", "SteadyDecision"]
+
+
+@dataclass(frozen=True)
+class SteadyDecision:
+    """What to do after a check: ``steady`` (stop), else run ``interval`` more steps.
+
+    ``change`` is the relative change of Q over the last check; ``ratio`` rho = d2 / d1 and
+    ``remaining`` the summed relative change still to come (None where the history is
+    too short or not monotone).
+    """
+
+    steady: bool
+    interval: int
+    change: float
+    ratio: float | None
+    remaining: float | None
+
+
+@dataclass
+class SteadyStateMonitor:
+    """Steady-state test of a run from its flow rate, in logarithmic time.
+
+    Parameters
+    ----------
+    tolerance : float
+        Relative change of Q still to come that is allowed, in (0, 0.1).
+    interval : int
+        First check interval, steps (>= 1); later checks are ``step // 32`` apart when
+        that is larger.
+    max_ratio : float
+        Largest d2 / d1 accepted, in [0.5, 0.95].
+    noise_fraction : float
+        The floor, as a fraction of the tolerance: a range of Q over the last half of
+        the run below ``noise_fraction`` x tolerance x |Q| is steady, and so much
+        wiggle is allowed in the monotonicity test.
+
+    A tail Q = 1 - (1 + t / 100)^-1 (a = 1, rho = 1/2) stops soon after 1 - Q falls below
+    the tolerance, 1e-3, at step 99,900:
+
+    >>> monitor = SteadyStateMonitor(tolerance=1e-3, interval=20)
+    >>> step, decision = 0, None
+    >>> while decision is None or not decision.steady:
+    ...     step += decision.interval if decision else 20
+    ...     decision = monitor.add(step, 1.0 - 1.0 / (1.0 + step / 100.0))
+    >>> step, round(decision.ratio, 3), round((1.0 - monitor.flows[-1]) / 1e-3, 3)
+    (103295, 0.502, 0.967)
+    """
+
+    tolerance: float
+    interval: int
+    max_ratio: float = 0.9
+    noise_fraction: float = 0.05
+    ratio_slack: float = 0.02
+    steps: list = field(default_factory=list)
+    flows: list = field(default_factory=list)
+    _ratio_steps: list = field(default_factory=list, repr=False)
+    _ratios: list = field(default_factory=list, repr=False)
+
+    def __post_init__(self):
+        if not 0.0 < self.tolerance < 0.1:
+            raise ValueError(f"tolerance must be in (0, 0.1), got {self.tolerance}")
+        if int(self.interval) < 1:
+            raise ValueError(f"interval must be a whole number of steps >= 1, got {self.interval}")
+        if not 0.5 <= self.max_ratio <= 0.95:
+            raise ValueError(f"max_ratio must be in [0.5, 0.95], got {self.max_ratio}")
+        self.interval = int(self.interval)
+        self._first_interval = self.interval
+
+    def add(self, step: int, flow: float) -> SteadyDecision:
+        """Record Q at ``step`` and decide (steps must increase)."""
+        if not math.isfinite(flow):
+            raise ValueError(f"flow rate {flow} at step {step} is not finite")
+        if self.steps and step <= self.steps[-1]:
+            raise ValueError(f"step {step} is not after the last check, {self.steps[-1]}")
+        self.steps.append(int(step))
+        self.flows.append(float(flow))
+        self.interval = max(self._first_interval, int(step) // 32)
+        scale = abs(flow)
+        if len(self.flows) < 2 or scale == 0.0:
+            return SteadyDecision(False, self.interval, math.inf, None, None)
+        change = abs(self.flows[-1] - self.flows[-2]) / scale
+        steps = np.asarray(self.steps, dtype=float)
+        flows = np.asarray(self.flows)
+        if steps[0] > step / 4.0 or np.count_nonzero(steps >= step / 4.0) < 8:
+            # too early for three points a factor of two apart
+            return SteadyDecision(False, self.interval, change, None, None)
+        q_three_quarters, q_half, q_quarter = np.interp([0.75 * step, step / 2.0, step / 4.0], steps, flows)
+        d2, d1 = flow - q_half, q_half - q_quarter
+        slack = self.noise_fraction * self.tolerance * scale
+        second = flows[steps >= step / 2.0]
+        first = flows[(steps >= step / 4.0) & (steps <= step / 2.0)]
+        if np.ptp(second) < slack:
+            return SteadyDecision(True, self.interval, float(change), None, 0.0)
+        monotone = (np.ptp(second) <= abs(d2) + slack and np.ptp(first) <= abs(d1) + slack
+                    and d1 * d2 > 0.0)
+        if not monotone:
+            return SteadyDecision(False, self.interval, change, None, None)
+        ratio = float(d2 / d1)
+        last, before = flow - q_three_quarters, q_three_quarters - q_half
+        linear_ratio = float(last / before) if last * before > 0.0 else math.inf
+        if ratio > self.max_ratio or linear_ratio > self.max_ratio:
+            return self._decide(step, False, change, ratio, linear_ratio, None)
+        # a decay that is slowing down (a slower mode surfacing) is not yet the tail
+        earlier = [r for s_, r in zip(self._ratio_steps, self._ratios) if s_ <= 0.75 * step]
+        slowing = bool(earlier) and (ratio > earlier[-1][0] + self.ratio_slack
+                                     or linear_ratio > earlier[-1][1] + self.ratio_slack)
+        remaining = max(abs(d2) * ratio / (1.0 - ratio), abs(last) * linear_ratio / (1.0 - linear_ratio))
+        remaining = float(remaining / scale)
+        steady = remaining < self.tolerance and bool(earlier) and not slowing
+        return self._decide(step, steady, change, ratio, linear_ratio, remaining)
+
+    def _decide(self, step, steady, change, ratio, linear_ratio, remaining):
+        self._ratio_steps.append(step)
+        self._ratios.append((ratio, linear_ratio))
+        return SteadyDecision(bool(steady), self.interval, change, ratio, remaining)
