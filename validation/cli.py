@@ -263,9 +263,10 @@ def _warn_if_not_resolved(backend: Any, case: Any, resolution: float) -> None:
 def _execute_run(backend: Any, case: Any, resolution: float, cache_dir: str | None,
                  use_cache: bool) -> tuple[dict[str, Any], bool]:
     """The run through the cache (:func:`validation.campaign.cached_run`), stdout sent to stderr meanwhile."""
+    from validation.adapters.progress import progress_bars
     from validation.campaign import cached_run
 
-    with _stdout_to_stderr():
+    with _stdout_to_stderr(), progress_bars():
         return cached_run(backend, case, resolution, cache_dir, use_cache)
 
 

@@ -318,6 +318,14 @@ def _make_step(shape, n_threads, kernel_params, fixed_loop_sizes=True):
     return step, omega_even
 
 
+def _progress_bar(enabled, shape):
+    if not enabled:
+        return None
+    from tqdm.auto import tqdm
+
+    return tqdm(total=None, unit="step", desc=f"lbm {'x'.join(map(str, shape))}", mininterval=2.0)
+
+
 def _box_cells(size, voxel_size):
     shape = []
     for length in size:
@@ -333,7 +341,8 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
               body_force_density=1.0, flow_axis=0, wall=DEFAULT_WALL, omega_even=1.0,
               target_velocity=0.02, max_reynolds=0.05, tolerance=1e-6, check_interval=None,
               max_steps=200_000, n_threads=1, max_memory_bytes=DEFAULT_MAX_MEMORY,
-              max_mass_drift=1e-3, permeability_guess=None, fixed_loop_sizes=True):
+              max_mass_drift=1e-3, permeability_guess=None, fixed_loop_sizes=True,
+              progress=False):
     """Steady Stokes flow through a periodic box of solids, and its permeability.
 
     Parameters
@@ -402,6 +411,8 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         Compile the kernel for this box shape (default; ~1.6x faster here, a new C++
         compile of ~10 s per shape, cached on disk by pystencils), or once per process
         for any shape.
+    progress : bool
+        Show a bar on stderr (tqdm): steps, MLUPS and the estimated change still to come.
 
     Returns
     -------
@@ -541,6 +552,7 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
     steps = 0
     loop_time = 0.0
     interval = monitor.interval
+    bar = _progress_bar(progress, shape)
     while True:
         t0 = time.perf_counter()
         step.run(interval - 1)
@@ -558,7 +570,14 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
                               f"permeability_guess")
         decision = monitor.add(steps, flow)
         change = decision.change
+        if bar is not None:
+            bar.update(interval)
+            bar.set_postfix(mlups=f"{fluid.size * steps / loop_time / 1e6:.3g}",
+                            still_to_come="?" if decision.remaining is None else f"{decision.remaining:.1e}",
+                            refresh=False)
         if decision.steady:
+            if bar is not None:
+                bar.close()
             break
         if steps >= max_steps:
             raise LBMNotSteady(

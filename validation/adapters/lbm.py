@@ -26,6 +26,7 @@ from typing import Any
 
 from validation.adapters.availability import missing_modules
 from validation.adapters.fields import save_fields
+from validation.adapters.progress import show_progress
 from validation.adapters.resources import check_memory
 from validation.beds.correlations import bed_correlations
 from validation.beds.geometry import case_packing
@@ -67,7 +68,7 @@ def _solver_record(result: Any) -> dict[str, Any]:
 
 def _sphere_array(case: SphereArray, resolution: float) -> dict[str, Any]:
     result = _lbm().lbm_sphere_array(case.solid_fraction, resolution, viscosity=case.viscosity,
-                                     cell_length=case.cell_length)
+                                     cell_length=case.cell_length, progress=show_progress())
     save_fields(result.lbm, "lbm-sphere-array")
     scale = case.superficial_velocity / result.superficial_velocity
     return {"K": float(result.drag), "superficial_velocity": case.superficial_velocity,
@@ -79,7 +80,7 @@ def _sphere_array(case: SphereArray, resolution: float) -> dict[str, Any]:
 
 def _cylinder_array(case: CylinderArray, resolution: float) -> dict[str, Any]:
     result = _lbm().lbm_cylinder_array(case.solid_fraction, resolution, viscosity=case.viscosity,
-                                       cell_length=case.cell_length)
+                                       cell_length=case.cell_length, progress=show_progress())
     save_fields(result.lbm, "lbm-cylinder-array")
     scale = case.superficial_velocity / result.superficial_velocity
     return {"F_over_mu_U": float(result.drag), "superficial_velocity": case.superficial_velocity,
@@ -99,19 +100,19 @@ def _channel_record(result: Any, name: str) -> dict[str, Any]:
 def _plane_poiseuille(case: PlanePoiseuille, resolution: float) -> dict[str, Any]:
     case.require_steady("lbm")
     result = _lbm().lbm_plane_channel(case.channel_height, int(round(resolution)), viscosity=case.viscosity,
-                                      body_force_density=case.density * case.body_force)
+                                      body_force_density=case.density * case.body_force, progress=show_progress())
     return _channel_record(result, "lbm-plane-poiseuille")
 
 
 def _duct(case: RectangularDuct, resolution: float) -> dict[str, Any]:
     result = _lbm().lbm_duct(case.width / 2.0, case.height / 2.0, int(round(resolution)), viscosity=case.viscosity,
-                             body_force_density=case.pressure_gradient)
+                             body_force_density=case.pressure_gradient, progress=show_progress())
     return _channel_record(result, "lbm-duct")
 
 
 def _pipe(case: Pipe, resolution: float) -> dict[str, Any]:
     result = _lbm().lbm_pipe(case.diameter / 2.0, int(round(resolution)), viscosity=case.viscosity,
-                             body_force_density=case.pressure_gradient)
+                             body_force_density=case.pressure_gradient, progress=show_progress())
     return _channel_record(result, "lbm-pipe")
 
 
@@ -120,7 +121,7 @@ def _packed_bed(case: PackedBed, resolution: float) -> dict[str, Any]:
     dp = packing.mean_particle_diameter
     porosity = packing.porosity()
     result = _lbm().lbm_packed_tube(0.5 * packing.tube_diameter, packing.length, packing.centres, packing.radii,
-                                    resolution, viscosity=case.viscosity, wall="bounce-back")
+                                    resolution, viscosity=case.viscosity, wall="bounce-back", progress=show_progress())
     save_fields(result.lbm, "lbm-packed-bed")
     k = float(result.permeability)
     return {"porosity": float(porosity), "voxel_porosity": float(result.voxel_porosity), "permeability": k,
@@ -145,7 +146,7 @@ RANDOM_ARRAY_WALL = "bounce-back"
 def _random_array(case: RandomArray, resolution: float) -> dict[str, Any]:
     packing = case_periodic_packing(case)
     result = _lbm().lbm_random_array(packing.centres, packing.particle_diameter, packing.box_length, resolution,
-                                     viscosity=case.viscosity, wall=RANDOM_ARRAY_WALL)
+                                     viscosity=case.viscosity, wall=RANDOM_ARRAY_WALL, progress=show_progress())
     save_fields(result.lbm, "lbm-random-array")
     k = float(result.permeability)
     return {"permeability": k, "K": float(result.K), "porosity": float(packing.porosity),

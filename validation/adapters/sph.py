@@ -20,6 +20,7 @@ import numpy as np
 
 from validation.adapters.availability import missing_modules
 from validation.adapters.fields import save_fields
+from validation.adapters.progress import show_progress
 from validation.adapters.resources import check_memory, check_steps, largest_fitting_resolution
 from validation.adapters.sph_bed import BED_SPH_PARAMETERS, STEADY_TOLERANCE, run_packed_bed
 from validation.beds.geometry import SEED_PACKING_RESOLUTION, sph_lattice
@@ -70,7 +71,7 @@ def run_sphere_array(case: SphereArray, resolution: float) -> dict[str, Any]:
     # K = 2.5985 after 150 steps (2.2 tau) against 2.5990 after 865 steps (12.7 tau) with
     # the force fixed and windows of 2 tau.
     result = sim.run(end_time=30 * tau, steady_tolerance=STEADY_TOLERANCE, steady_window=0.5 * tau,
-                     record_every=5, progress=False)
+                     record_every=5, progress=show_progress())
     save_fields(result, "sph-sphere-array")
     u = float(result.superficial_velocity[0])
     g = float(result.mean_pressure_gradient[0])
@@ -109,7 +110,7 @@ def run_cylinder_array(case: CylinderArray, resolution: float) -> dict[str, Any]
     tau = _relaxation_time(length ** 2 / expected, case.viscosity / case.density)
     start = time.perf_counter()
     result = sim.run(end_time=60 * tau, steady_tolerance=STEADY_TOLERANCE, steady_window=2 * tau,
-                     record_every=5, progress=False)
+                     record_every=5, progress=show_progress())
     save_fields(result, "sph-cylinder-array")
     u = float(result.superficial_velocity[0])
     grad = float(result.mean_pressure_gradient[0])
@@ -133,7 +134,7 @@ def run_plane_poiseuille(case: PlanePoiseuille, resolution: float) -> dict[str, 
     sim = sph.setups.plane_channel(n, case.channel_height, case.body_force, case.density,
                                    case.viscosity, dim=2)
     start = time.perf_counter()
-    result = sim.run(end_time=case.time, progress=False)
+    result = sim.run(end_time=case.time, progress=show_progress())
     save_fields(result, "sph-plane-poiseuille")
     s = result.state
     y, u = s.positions[:, 1], s.velocities[:, 0]
@@ -171,7 +172,7 @@ def run_pipe(case: Pipe, resolution: float) -> dict[str, Any]:
     tau = radius ** 2 / (5.78 * case.viscosity / case.density)  # slowest mode, j_0,1^2 = 5.78
     start = time.perf_counter()
     result = sim.run(end_time=30 * tau, steady_tolerance=STEADY_TOLERANCE, steady_window=tau,
-                     record_every=5, progress=False)
+                     record_every=5, progress=show_progress())
     save_fields(result, "sph-pipe")
     s = result.state
     r = np.hypot(s.positions[:, 0] - radius, s.positions[:, 1] - radius)
@@ -201,7 +202,7 @@ def run_taylor_green(case: TaylorGreen, resolution: float) -> dict[str, Any]:
                                   case.density, shifting=True, pressure_gauge="non_negative")
     start = time.perf_counter()
     ke0 = sim.kinetic_energy()
-    result = sim.run(end_time=case.end_time, record_every=5, progress=False)
+    result = sim.run(end_time=case.end_time, record_every=5, progress=show_progress())
     save_fields(result, "sph-taylor-green")
     t = np.asarray(result.history.time)
     ke = np.asarray(result.history.kinetic_energy)

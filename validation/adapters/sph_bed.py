@@ -38,6 +38,7 @@ from typing import Any
 import numpy as np
 
 from validation.adapters.fields import save_fields
+from validation.adapters.progress import show_progress
 from validation.beds.correlations import bed_correlations, permeability_ergun
 from validation.beds.darcy import darcy_fit
 from validation.beds.geometry import BedGeometry, sph_bed_geometry
@@ -164,7 +165,7 @@ def steady_run(geometry: BedGeometry, case: PackedBed, body_acceleration: float,
     window = max(min_window, MIN_WINDOW_STEPS * sim.dt)
     try:
         result = sim.run(end_time=max_windows * window, max_steps=max_steps, steady_tolerance=STEADY_TOLERANCE,
-                         steady_window=window, record_every=5, progress=False)
+                         steady_window=window, record_every=5, progress=show_progress())
     except Exception as error:  # SimulationDiverged or the neighbour search refusing a blown-up skin
         raise RuntimeError(
             f"bed D/dp = {case.diameter_ratio:g}, {across:.4g} across, g = {body_acceleration:.4g} m/s^2: the SPH "
