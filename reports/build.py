@@ -270,9 +270,10 @@ CAPTIONS.update({
         "sph-bed-force-independence; the line is mu U / k through the origin, with the R^2 of the fit where "
         "there are two forces or more (linear by construction: shown, not judged)."),
     BED_PROFILE_TITLE: (
-        "Bed with the largest D/dp in this campaign. Porosity of coaxial annuli from the exact sphere volumes "
-        "(bins of dp/10), fluid fraction of the SPH particles and the local superficial axial velocity "
-        "sum (m/rho) u_z / V_annulus over U (bins of one particle spacing), at the last run."),
+        "Bed with the largest D/dp in this campaign, the finest run of each backend on it. Porosity of coaxial "
+        "annuli from the exact sphere volumes (bins of dp/10); per backend, its fluid fraction (SPH particles, "
+        "LBM voxels) and the local superficial axial velocity sum V u_z / V_annulus over U (bins of one particle "
+        "spacing or one voxel), at the run's last state."),
     BED_TABLE_TITLE: (
         "|k_correlation - k| / k over the beds of the sweep, k from SPH (finest run per bed) and, in its own "
         "rows, from the FEM on the same packings (validation.adapters.fem.fem_packed_bed: spheres shrunk by 1 %, "

@@ -425,33 +425,46 @@ def bed_profile_figure(table: pd.DataFrame) -> Figure | None:
     """The seed's Figure 8 redone: porosity and u/U against distance from the wall.
 
     For the bed with the largest D/dp in the table (the seed shows 15.1): porosity of the
-    packing (exact annulus volumes), the SPH particles' fluid fraction, and the local
-    superficial axial velocity over the mean (one SPH spacing per annulus).
+    packing (exact annulus volumes), and per backend that ran it (the finest run of each)
+    its fluid fraction (SPH particles, LBM voxels) and the local superficial axial velocity
+    over the mean (annuli one SPH spacing or one voxel wide).
     """
     rows = _bed_runs(table)
     if rows.empty or "profile_porosity" not in rows:
         return None
-    row = rows.iloc[-1]
+    rows = rows[rows["profile_porosity"].map(lambda value: isinstance(value, (list, np.ndarray)))]
+    if rows.empty:
+        return None
+    largest = rows["param_diameter_ratio"].max()
+    rows = rows[rows["param_diameter_ratio"] == largest]
     fig = Figure(figsize=(6.5, 4.5), layout="constrained")
     ax = fig.add_subplot()
-    ax.plot(row["profile_porosity_wall_distance_dp"], row["profile_porosity"], "k.-", ms=4,
+    first = rows.iloc[0]
+    ax.plot(first["profile_porosity_wall_distance_dp"], first["profile_porosity"], "k.-", ms=4,
             label="porosity (packing)")
-    if isinstance(row.get("profile_sph_porosity"), (list, np.ndarray)):
-        ax.plot(row["profile_velocity_wall_distance_dp"], row["profile_sph_porosity"], "o", color="C1", mfc="none",
-                label="fluid fraction of the SPH particles")
+    ax2 = ax.twinx()
+    fractions = {"sph": ("profile_sph_porosity", "fluid fraction of the SPH particles"),
+                 "lbm": ("profile_voxel_porosity", "fluid fraction of the LBM voxels")}
+    for _, row in rows.iterrows():
+        backend = row["backend"]
+        colour = _COLOURS.get(backend, "C3")
+        column, label = fractions.get(backend, (None, None))
+        if column is not None and isinstance(row.get(column), (list, np.ndarray)):
+            ax.plot(row["profile_velocity_wall_distance_dp"], row[column], "o", color=colour, mfc="none", ms=3,
+                    label=label)
+        ax2.plot(row["profile_velocity_wall_distance_dp"], row["profile_velocity_ratio"], "-",
+                 marker=_MARKERS.get(backend, "^"), color=colour, ms=3,
+                 label=f"u/U, local superficial axial velocity ({backend}, n = {row['resolution']:g}, "
+                       f"{resolution_status(row)})")
     ax.set_xlabel("distance from the wall / d_p")
     ax.set_ylabel("porosity")
     ax.set_ylim(0.0, 1.05)
     ax.grid(True, alpha=0.3)
-    ax2 = ax.twinx()
-    ax2.plot(row["profile_velocity_wall_distance_dp"], row["profile_velocity_ratio"], "s-", color="C0", ms=4,
-             label="u/U, local superficial axial velocity (SPH)")
     ax2.set_ylabel("u / U")
     handles = ax.get_legend_handles_labels()
     handles2 = ax2.get_legend_handles_labels()
     ax.legend(handles[0] + handles2[0], handles[1] + handles2[1], fontsize=7, loc="upper right")
-    ax.set_title(f"{row_label(row)}, {row['backend']}, n = {row['resolution']:g} ({resolution_status(row)}):\n"
-                 "porosity and velocity against wall distance (seed Fig. 8)", fontsize=9)
+    ax.set_title(f"{row_label(first)}: porosity and velocity against wall distance (seed Fig. 8)", fontsize=9)
     return fig
 
 

@@ -277,3 +277,26 @@ def test_report_without_bed_runs_says_so():
     assert any("packed-bed" in note or "Packed-bed" in note for note in report.notes)
     verdicts = {c.name: c.passed for c in report.claims}
     assert verdicts["sph-bed-force-independence"] is None and verdicts["bed-porosity-foumeny"] is None
+
+
+def test_bed_profile_figure_draws_each_backend_at_the_largest_ratio():
+    import pandas as pd
+
+    from reports import figures
+
+    sph = _bed_table()
+    largest = sph["param_diameter_ratio"].max()
+    lbm = sph[sph["param_diameter_ratio"] == largest].copy()
+    lbm["backend"], lbm["resolution"] = "lbm", 16.0
+    lbm = lbm.drop(columns=["profile_sph_porosity"])
+    lbm["profile_voxel_porosity"] = [[0.85, 0.25]]
+    lbm["profile_velocity_ratio"] = [[2.2, 0.4]]
+    fig = figures.bed_profile_figure(pd.concat([sph, lbm], ignore_index=True))
+    porosity_axis, velocity_axis = fig.axes
+    velocity_lines = {line.get_label(): list(line.get_ydata()) for line in velocity_axis.get_lines()}
+    assert len(velocity_lines) == 2
+    assert any("(sph," in label and values == [2.5, 0.3] for label, values in velocity_lines.items())
+    assert any("(lbm," in label and values == [2.2, 0.4] for label, values in velocity_lines.items())
+    fractions = [line.get_label() for line in porosity_axis.get_lines()]
+    assert "fluid fraction of the LBM voxels" in fractions and "fluid fraction of the SPH particles" in fractions
+    assert f"D/dp = {largest:g}" in porosity_axis.get_title() or f"{largest:g}" in porosity_axis.get_title()

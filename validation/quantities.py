@@ -144,6 +144,7 @@ QUANTITIES: dict[str, Quantity] = {
     "profile_velocity_ratio": _Q("1", "local superficial axial velocity over U"),
     "profile_interstitial_velocity_ratio": _Q("1", "mean interstitial axial velocity over U"),
     "profile_sph_porosity": _Q("1", "SPH fluid fraction per annulus"),
+    "profile_voxel_porosity": _Q("1", "LBM fluid-voxel fraction per annulus"),
 }
 
 

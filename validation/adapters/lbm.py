@@ -24,12 +24,16 @@ import math
 import time
 from typing import Any
 
+import numpy as np
+
 from validation.adapters.availability import missing_modules
 from validation.adapters.fields import save_fields
 from validation.adapters.progress import show_progress
 from validation.adapters.resources import check_memory
 from validation.beds.correlations import bed_correlations
 from validation.beds.geometry import case_packing
+from validation.beds.packing import radial_porosity_profile
+from validation.beds.profiles import radial_bins
 from validation.beds.periodic import case_periodic_packing
 from validation.cases import (
     Case,
@@ -124,7 +128,14 @@ def _packed_bed(case: PackedBed, resolution: float) -> dict[str, Any]:
                                     resolution, viscosity=case.viscosity, wall="bounce-back", progress=show_progress())
     save_fields(result.lbm, "lbm-packed-bed")
     k = float(result.permeability)
+    wall_eps, eps_profile = radial_porosity_profile(packing, bin_width=dp / 10.0)
+    profile = _bed_velocity_profile(result, packing.tube_diameter)
     return {"porosity": float(porosity), "voxel_porosity": float(result.voxel_porosity), "permeability": k,
+            "profile_porosity_wall_distance_dp": (wall_eps / dp).tolist(), "profile_porosity": eps_profile.tolist(),
+            "profile_velocity_wall_distance_dp": (profile["distance"] / dp).tolist(),
+            "profile_velocity_ratio": (profile["density"] / result.superficial_velocity).tolist(),
+            "profile_interstitial_velocity_ratio": (profile["mean"] / result.superficial_velocity).tolist(),
+            "profile_voxel_porosity": profile["fraction"].tolist(),
             "pressure_gradient": case.viscosity * case.superficial_velocity / k,
             "superficial_velocity": case.superficial_velocity, **bed_correlations(porosity, dp, packing.tube_diameter),
             "particle_diameter": float(dp), "diameter_ratio_packing": float(packing.d_ratio),
@@ -132,6 +143,23 @@ def _packed_bed(case: PackedBed, resolution: float) -> dict[str, Any]:
             "bed_length_dp": float(packing.length / dp), "bed_length_note": note,
             "voxels_per_diameter": float(result.voxels_per_diameter),
             **{k_: v for k_, v in _solver_record(result.lbm).items() if k_ != "voxel_porosity"}}
+
+
+def _bed_velocity_profile(result: Any, tube_diameter: float) -> dict[str, Any]:
+    """The axial velocity of a packed tube's fluid voxels over coaxial annuli one voxel wide (the seed's Fig. 8).
+
+    The voxels are the particles of :func:`validation.beds.profiles.radial_bins`, each with its
+    volume per unit length of the slice, dx^3 / L, and its position at its centre (the tube's
+    axis at x = y = 0), as the SPH runner bins its particles.
+    """
+    lattice = result.lbm
+    dx = lattice.voxel_size
+    fluid = ~lattice.solid
+    index = np.argwhere(fluid)
+    centres = np.asarray(lattice.lower) + (index + 0.5) * dx
+    length = lattice.shape[2] * dx
+    return radial_bins(centres, lattice.velocity[..., 2][fluid], dx**3 / length, tube_diameter, dx,
+                       axis_xy=(0.0, 0.0))
 
 
 #: The wall rule of random arrays, chosen by measurement (docs/2026-12-17-lbm.md, "Random

@@ -1,0 +1,36 @@
+"""The LBM packed-bed record: its radial velocity profile (the seed's Fig. 8) adds up to the run's flow rate."""
+
+import math
+
+import numpy as np
+import pytest
+
+from validation.backends import get_backend
+from validation.study.instances import LBM_QUICK_BED_RESOLUTION, QUICK_BED
+
+
+def annulus_areas(distance, radius):
+    # radial_bins' annuli: [k w, (k + 1) w) from the wall, the last one ending on the axis
+    width = 2.0 * distance[0]
+    edges = np.append(width * np.arange(distance.size), radius)
+    outer, inner = radius - edges[:-1], radius - edges[1:]
+    return math.pi * (outer**2 - inner**2)
+
+
+def test_lbm_bed_velocity_profile_adds_up_to_the_superficial_velocity(lbm_available):
+    record = get_backend("lbm").run(QUICK_BED, LBM_QUICK_BED_RESOLUTION)
+    dp = record["particle_diameter"]
+    radius = 0.5 * QUICK_BED.diameter_ratio * dp
+    distance = np.asarray(record["profile_velocity_wall_distance_dp"]) * dp
+    area = annulus_areas(distance, radius)
+    assert area.sum() == pytest.approx(math.pi * radius**2, rel=1e-12)
+    # every fluid voxel lies inside the tube wall, so the annuli hold the whole flow rate:
+    # an identity up to round-off (the voxel porosity is over the staircase tube's area,
+    # not pi R^2, so its counterpart is not one)
+    flow = np.sum(np.asarray(record["profile_velocity_ratio"]) * area)
+    assert flow == pytest.approx(math.pi * radius**2, rel=1e-9)
+    assert np.asarray(record["profile_voxel_porosity"])[0] > 0.6
+    # next to the wall the porosity is highest and so is the flow (the seed's Fig. 8)
+    ratio = np.asarray(record["profile_velocity_ratio"])
+    assert ratio[:2].max() > 1.5 and ratio[2:].min() < 1.0
+    assert np.isfinite(record["profile_porosity"]).all()
