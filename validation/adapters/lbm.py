@@ -33,8 +33,8 @@ from validation.adapters.resources import check_memory
 from validation.beds.correlations import bed_correlations
 from validation.beds.geometry import case_packing
 from validation.beds.packing import radial_porosity_profile
-from validation.beds.profiles import radial_bins
 from validation.beds.periodic import case_periodic_packing
+from validation.beds.profiles import radial_bins
 from validation.cases import (
     Case,
     CylinderArray,
