@@ -15,7 +15,7 @@ import pandas as pd
 
 from validation.adapters.sph_bed import BED_SPH_PARAMETERS, STEADY_TOLERANCE
 from validation.beds.porosity import mean_porosity_benyahia_oneil, mean_porosity_dixon, mean_porosity_foumeny
-from validation.cases import CylinderArray, Pipe, PlanePoiseuille, RectangularDuct, SphereArray, TaylorGreen
+from validation.cases import Case, CylinderArray, Pipe, PlanePoiseuille, RectangularDuct, SphereArray, TaylorGreen
 from validation.claims import (
     Claim,
     convergence_claim,
@@ -27,11 +27,12 @@ from validation.claims import (
     select_runs,
     why_missing,
 )
-from validation.convergence import convergence_study, spacing_from_counts
+from validation.convergence import convergence_study, grid_convergence_index, spacing_from_counts
 from validation.references import reference_values
 from validation.study.instances import (
     BED_STUDY,
     CYLINDER_FRACTIONS,
+    LBM_CYLINDER_FRACTIONS,
     LINEARITY_BED,
     PAPER_CYLINDER_FRACTIONS,
     PAPER_SPHERE_FRACTIONS,
@@ -482,6 +483,76 @@ def claim_lbm_bed_vs_fem(table: pd.DataFrame) -> Claim:
                       f"{float(lbm['permeability']) / float(fem['permeability']):.3f}", **read)
 
 
+#: The largest fine-grid GCI at which an LBM array study counts as converged enough to judge
+#: its table comparison: the quick cell's Bouzidi error at 8 voxels per diameter, 1.7 %
+#: (docs/2026-12-17-lbm.md), times three; a wider band would pass against almost any table.
+LBM_ARRAY_MAX_GCI = 0.05
+
+
+def lbm_table_claim(table: pd.DataFrame, name: str, statement: str, case: Case, quantity: str,
+                    table_value: float, rounding: float) -> Claim:
+    """The LBM's finest value against a published table, within the LBM's own error estimate.
+
+    The tolerance is not chosen: it is the fine-grid convergence index (Celik et al. 2008,
+    F_s = 1.25, :func:`validation.convergence.grid_convergence_index`) of the three finest
+    LBM runs of ``case``, plus the table's rounding (relative).  The claim says that the
+    table lies inside the band the LBM's own resolution study puts around its finest value.
+    It fails where that band misses the table (converging to another value, or an error
+    estimate too small) and, so that a wide band cannot pass by itself, where the
+    convergence is not monotonic or the GCI exceeds LBM_ARRAY_MAX_GCI.
+    """
+    source = (f"the LBM's fine-grid GCI (Celik et al. 2008) from its three finest runs plus the table's rounding "
+              f"{rounding:.2g}; at most {LBM_ARRAY_MAX_GCI:g} ({_LBM_NOTE})")
+    rows = select_runs(table, case, "lbm")
+    ok = rows[rows["status"] == "ok"] if not rows.empty else rows
+    read = {"quantity": quantity, "runs": run_labels(rows)}
+    if quantity not in ok or ok[quantity].notna().sum() < 3:
+        return missing(name, statement, LBM_ARRAY_MAX_GCI, source,
+                       why_missing(rows, "lbm", f"{case.cli_name} at 3 or more resolutions"), **read)
+    ok = ok[ok[quantity].notna()].sort_values("resolution").tail(3)
+    h = 1.0 / ok["resolution"].to_numpy(float)
+    values = ok[quantity].to_numpy(float)
+    finest = float(values[-1])
+    resolutions = ", ".join(f"{r:g}" for r in ok["resolution"])
+    try:
+        gci = float(grid_convergence_index(h, values))
+    except ValueError as error:
+        return judge(name, statement, finest, table_value, 0.0, source,
+                     note=f"no error estimate from resolutions {resolutions}: {error}", **read)
+    if not gci <= LBM_ARRAY_MAX_GCI:
+        return judge(name, statement, finest, table_value, 0.0, source,
+                     note=f"GCI_fine {gci:.3g} above {LBM_ARRAY_MAX_GCI:g} at resolutions {resolutions}", **read)
+    return judge(name, statement, finest, table_value, gci + rounding, source,
+                 note=f"resolutions {resolutions}: GCI_fine {gci:.3g}, error of the finest "
+                      f"{finest / table_value - 1.0:+.3g}", **read)
+
+
+def _lbm_zick_homsy_claim(solid_fraction: float, K_table: float) -> Callable[[pd.DataFrame], Claim]:
+    def claim(table: pd.DataFrame) -> Claim:
+        return lbm_table_claim(
+            table, f"lbm-sphere-array-c{solid_fraction:g}",
+            f"Zick & Homsy's K at c = {solid_fraction:g} lies within the GCI band of the finest LBM run",
+            SphereArray(solid_fraction=solid_fraction), "K", K_table,
+            _half_unit_of_last_digit(K_table) / K_table)
+
+    claim.__name__ = f"claim_lbm_sphere_array_c{solid_fraction:g}"
+    return claim
+
+
+def _lbm_cylinder_claim(solid_fraction: float) -> Callable[[pd.DataFrame], Claim]:
+    case = CylinderArray(solid_fraction=solid_fraction)
+
+    def claim(table: pd.DataFrame) -> Claim:
+        reference = reference_values(case).get("F_over_mu_U")
+        return lbm_table_claim(
+            table, f"lbm-cylinder-array-c{solid_fraction:g}",
+            f"Sangani & Acrivos' F/(mu U) at c = {solid_fraction:g} lies within the GCI band of the finest LBM run",
+            case, "F_over_mu_U", reference, _half_unit_of_last_digit(reference) / reference)
+
+    claim.__name__ = f"claim_lbm_cylinder_array_c{solid_fraction:g}"
+    return claim
+
+
 CLAIMS += [claim_bed_force_independence, claim_bed_porosity, claim_lbm_sphere_drag, claim_lbm_poiseuille_order]
 PAPER_BED_CLAIMS: list[Callable[[pd.DataFrame], Claim]] = [claim_lbm_bed_vs_fem, claim_beds_steady,
                                                            claim_bed_ergun_large_ratio,
@@ -533,6 +604,8 @@ def paper_claims() -> list[Callable[[pd.DataFrame], Claim]]:
         table_K = dict(ZICK_HOMSY_SIMPLE_CUBIC)
     extra += [_zick_homsy_claim(c, table_K[c]) for c in PAPER_SPHERE_FRACTIONS if c in table_K]
     extra += [_cylinder_claim(c) for c in PAPER_CYLINDER_FRACTIONS if c not in CYLINDER_FRACTIONS]
+    extra += [_lbm_zick_homsy_claim(c, table_K[c]) for c in PAPER_SPHERE_FRACTIONS if c in table_K]
+    extra += [_lbm_cylinder_claim(c) for c in LBM_CYLINDER_FRACTIONS]
     return [*CLAIMS, claim_sph_sphere_drag, claim_sph_sphere_order, *extra, *PAPER_BED_CLAIMS]
 
 

@@ -25,6 +25,8 @@ __all__ = [
     "FEM_BED_SWEEP_RATIOS",
     "LBM_BED_RESOLUTIONS",
     "LBM_CHANNEL_RESOLUTIONS",
+    "LBM_CYLINDER_FRACTIONS",
+    "LBM_CYLINDER_RESOLUTIONS",
     "LBM_FINE_BED_RATIOS",
     "LBM_QUICK_BED_RESOLUTION",
     "LBM_SPHERE_RESOLUTIONS",
@@ -104,6 +106,10 @@ STEADY_CHANNEL = PlanePoiseuille(time=5.0)
 #: Voxels per diameter of the lattice-Boltzmann resolution studies: the quick tier's sphere
 #: cell and the paper tier's beds (docs/2026-12-17-lbm.md: K -1.7 / -1.1 / -0.5 % at 8 / 12 / 16).
 LBM_SPHERE_RESOLUTIONS = (8.0, 12.0, 16.0)
+#: Voxels per diameter of the LBM cylinder-array study against Sangani & Acrivos (2D, cheap;
+#: Bouzidi at c = 0.2: -0.42 / -0.39 / -0.04 % at 16 / 32 / 64, docs/2026-12-17-lbm.md).
+LBM_CYLINDER_RESOLUTIONS = (16.0, 32.0, 64.0)
+LBM_CYLINDER_FRACTIONS = PAPER_CYLINDER_FRACTIONS
 LBM_CHANNEL_RESOLUTIONS = (8.0, 16.0, 32.0)
 LBM_QUICK_BED_RESOLUTION = 8.0
 LBM_BED_RESOLUTIONS = (8.0, 12.0, 16.0)

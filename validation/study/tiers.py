@@ -12,6 +12,8 @@ from validation.study.instances import (
     FEM_BED_SWEEP_RATIOS,
     LBM_BED_RESOLUTIONS,
     LBM_CHANNEL_RESOLUTIONS,
+    LBM_CYLINDER_FRACTIONS,
+    LBM_CYLINDER_RESOLUTIONS,
     LBM_FINE_BED_RATIOS,
     LBM_QUICK_BED_RESOLUTION,
     LBM_SPHERE_RESOLUTIONS,
@@ -110,6 +112,9 @@ def paper_tier() -> list[TierEntry]:
         # packing, spheres not shrunk), with the quick bed beside the FEM's 3-5 per d_p.
         TierEntry(tuple(SphereArray(solid_fraction=c) for c in PAPER_SPHERE_FRACTIONS), ("lbm",),
                   LBM_SPHERE_RESOLUTIONS),
+        # and on Sangani & Acrivos' square cylinder arrays (validation.study.claims.lbm_table_claim)
+        TierEntry(tuple(CylinderArray(solid_fraction=c) for c in LBM_CYLINDER_FRACTIONS), ("lbm",),
+                  LBM_CYLINDER_RESOLUTIONS),
         TierEntry((QUICK_BED,), ("lbm",), LBM_BED_RESOLUTIONS),
         TierEntry(tuple(b for b in paper_beds() if b.diameter_ratio in LBM_FINE_BED_RATIOS), ("lbm",),
                   LBM_BED_RESOLUTIONS),
