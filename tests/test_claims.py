@@ -249,3 +249,34 @@ def test_the_resolved_sweep_claim_reads_only_resolved_sph_runs_beside_a_fem_run(
     assert claims_module.claim_beds_resolved_sph_vs_fem(pd.DataFrame(rows)).passed is False
     rows[1]["resolved"] = False  # the finest run not resolved: nothing to judge
     assert claims_module.claim_beds_resolved_sph_vs_fem(pd.DataFrame(rows)).passed is None
+
+
+def _lbm_study(values, resolutions=(8, 12, 16), case=None):
+    case = case or SphereArray(solid_fraction=0.125)
+    return pd.DataFrame([_row(case, "lbm", n, K=k) for n, k in zip(resolutions, values)]), case
+
+
+def test_lbm_table_claim_judges_the_table_against_the_gci_band():
+    from validation.convergence import grid_convergence_index
+
+    # K = 4.2921 (1 - 0.5 n^-2): monotone, second order; the finest run 0.2 % low
+    values = [4.2921 * (1.0 - 0.5 * n**-2) for n in (8, 12, 16)]
+    table, case = _lbm_study(values)
+    gci = grid_convergence_index([1 / 8, 1 / 12, 1 / 16], values)
+    inside = claims_module.lbm_table_claim(table, "c", "s", case, "K", 4.2921, 0.0)
+    assert inside.passed is True and inside.tolerance == pytest.approx(gci)
+    # a table value outside that band (the runs converging to 1 % above it) fails
+    outside = claims_module.lbm_table_claim(table, "c", "s", case, "K", 4.2921 / 1.01, 0.0)
+    assert outside.passed is False
+
+
+def test_lbm_table_claim_fails_without_an_error_estimate_and_on_a_wide_band():
+    oscillating, case = _lbm_study([4.0, 4.3, 4.25])
+    claim = claims_module.lbm_table_claim(oscillating, "c", "s", case, "K", 4.25, 0.0)
+    assert claim.passed is False and "no error estimate" in claim.note
+    # converging slowly (first order, 20 % off at 8): a GCI above the cap fails, whatever the table says
+    slow, case = _lbm_study([4.0 * (1.0 - 1.6 / n) for n in (8, 12, 16)])
+    claim = claims_module.lbm_table_claim(slow, "c", "s", case, "K", 4.0 * (1 - 1.6 / 16), 0.0)
+    assert claim.passed is False and "above" in claim.note
+    two, case = _lbm_study([4.0, 4.1], resolutions=(8, 12))
+    assert claims_module.lbm_table_claim(two, "c", "s", case, "K", 4.1, 0.0).passed is None

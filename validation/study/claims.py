@@ -8,6 +8,7 @@ each tier's campaign is meant to evaluate. The cases they read are the named ins
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 
 import numpy as np
@@ -517,11 +518,14 @@ def lbm_table_claim(table: pd.DataFrame, name: str, statement: str, case: Case, 
     try:
         gci = float(grid_convergence_index(h, values))
     except ValueError as error:
-        return judge(name, statement, finest, table_value, 0.0, source,
-                     note=f"no error estimate from resolutions {resolutions}: {error}", **read)
-    if not gci <= LBM_ARRAY_MAX_GCI:
-        return judge(name, statement, finest, table_value, 0.0, source,
-                     note=f"GCI_fine {gci:.3g} above {LBM_ARRAY_MAX_GCI:g} at resolutions {resolutions}", **read)
+        failed = f"no error estimate from resolutions {resolutions}: {error}"
+    else:
+        failed = (None if gci <= LBM_ARRAY_MAX_GCI
+                  else f"GCI_fine {gci:.3g} above {LBM_ARRAY_MAX_GCI:g} at resolutions {resolutions}")
+    if failed is not None:
+        # judged, and failed: a study without a usable error band says nothing about the table
+        return dataclasses.replace(judge(name, statement, finest, table_value, 0.0, source, note=failed, **read),
+                                   passed=False)
     return judge(name, statement, finest, table_value, gci + rounding, source,
                  note=f"resolutions {resolutions}: GCI_fine {gci:.3g}, error of the finest "
                       f"{finest / table_value - 1.0:+.3g}", **read)
