@@ -1,6 +1,7 @@
 """Throughput of the lattice-Boltzmann reference (printed, never asserted).
 
-    python benchmarks/lbm.py [--shape 100 100 60] [--threads 1 2] [--steps 100]
+    python benchmarks/lbm.py [--shape 100 100 60 | --bed D/dp VOXELS] [--threads 1 2] [--steps 100]
+                             [--steady-steps N]
 
 Times ``--steps`` D3Q19 TRT/Guo stream-collide steps (the kernel of
 :func:`reference.lbm.solve_lbm`, fixed loop sizes, periodic, no solid) on a box of
@@ -12,6 +13,12 @@ bound: copy bandwidth measured here with numpy (a large array copy reads and wri
 each byte once) over 304 B.  The first run of a shape compiles its kernel (~10 s; cached
 afterwards by pystencils).  Each thread count runs in its own process, so that
 OMP_NUM_THREADS applies.
+
+``--bed 15.1 24`` takes the box of the seed's bed at that D/d_p, 24 voxels per d_p and the
+case's default length (2.2 d_p), as :func:`reference.lbm.lbm_packed_tube` builds it (the tube
+plus one solid layer each side), and prints the projected time to steady state at
+``--steady-steps`` steps (default 4000; the bed runs of docs/2026-12-17-lbm.md took
+1100-2600 steps at 8 voxels per d_p and more at finer ones).
 
 Measured 2026-12-17 (2-core machine shared with other jobs, gcc 12, lbmpy 2.0):
 see ``docs/2026-12-17-lbm.md``.
@@ -40,6 +47,19 @@ def copy_bandwidth(n_bytes=400_000_000, repeats=5):
     return 2.0 * source.nbytes / best
 
 
+def bed_box(diameter_ratio, voxels_per_dp):
+    """Cells of the LBM box of the seed bed at ``diameter_ratio`` (the case's packing length)."""
+    import math
+
+    from validation.cases import PackedBed
+
+    length_dp = PackedBed(diameter_ratio=diameter_ratio).length_in_particle_diameters
+    nz = max(1, round(length_dp * voxels_per_dp))
+    dx_dp = length_dp / nz
+    across = int(math.ceil(diameter_ratio / dx_dp)) + 2
+    return [across, across, nz]
+
+
 def _time_steps(shape, threads, steps):
     from reference.lbm.solver import _make_step
 
@@ -56,6 +76,9 @@ def _time_steps(shape, threads, steps):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--shape", type=int, nargs=3, default=[100, 100, 60])
+    parser.add_argument("--bed", type=float, nargs=2, default=None, metavar=("D_OVER_DP", "VOXELS"),
+                        help="the box of a seed bed at this D/dp and voxels per d_p instead of --shape")
+    parser.add_argument("--steady-steps", type=int, default=4000)
     parser.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     parser.add_argument("--steps", type=int, default=100)
     parser.add_argument("--child", type=int, default=None, help=argparse.SUPPRESS)
@@ -65,6 +88,8 @@ def main():
         return
     from reference.lbm import bytes_per_cell, memory_estimate
 
+    if args.bed is not None:
+        args.shape = bed_box(*args.bed)
     bandwidth = copy_bandwidth()
     bound = bandwidth / BYTES_PER_UPDATE / 1e6
     print(f"box {tuple(args.shape)}: {np.prod(args.shape):,} cells, {bytes_per_cell(3)} B per "
@@ -78,7 +103,8 @@ def main():
                              env=env, capture_output=True, text=True, check=True)
         mlups = float(out.stdout.strip().splitlines()[-1])
         print(f"{threads} thread(s): {mlups:.1f} MLUPS = {mlups / bound:.0%} of the bound "
-              f"({mlups * BYTES_PER_UPDATE / 1e3:.1f} GB/s moved)")
+              f"({mlups * BYTES_PER_UPDATE / 1e3:.1f} GB/s moved); {args.steady_steps} steps: "
+              f"{np.prod(args.shape) * args.steady_steps / mlups / 1e6 / 60:.1f} min")
 
 
 if __name__ == "__main__":
