@@ -342,7 +342,7 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
               target_velocity=0.02, max_reynolds=0.05, tolerance=1e-6, check_interval=None,
               max_steps=200_000, n_threads=1, max_memory_bytes=DEFAULT_MAX_MEMORY,
               max_mass_drift=1e-3, permeability_guess=None, fixed_loop_sizes=True,
-              progress=False):
+              progress=False, lattice_force=None):
     """Steady Stokes flow through a periodic box of solids, and its permeability.
 
     Parameters
@@ -413,6 +413,12 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         for any shape.
     progress : bool
         Show a bar on stderr (tqdm): steps, MLUPS and the estimated change still to come.
+    lattice_force : float or None
+        The lattice body force g_lu itself, instead of the one chosen from
+        ``target_velocity`` and ``max_reynolds``: for runs away from the creeping limit
+        (the lattice equilibrium keeps the u^2 terms, so this is Navier-Stokes flow at
+        the result's ``reynolds_number``, and ``permeability`` the apparent one,
+        nu U / g); the Mach check still applies.
 
     Returns
     -------
@@ -468,6 +474,10 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
     u_aim = min(target_velocity, max_reynolds * nu_lu / length)
     # the peak speed is a few times the mean interstitial speed k g / (nu eps)
     g_lu = u_aim * nu_lu * porosity / (3.0 * k_guess)
+    if lattice_force is not None:
+        if not lattice_force > 0:
+            raise ValueError(f"lattice_force must be > 0, got {lattice_force}")
+        g_lu = float(lattice_force)
     if check_interval is None:
         # the mean flow relaxes on t ~ k / (nu eps) (the Darcy time; ~ H^2 / (12 nu)
         # for a channel, close to its slowest viscous mode H^2 / (pi^2 nu))
