@@ -25,6 +25,8 @@ is steady when that change is below the tolerance, provided that
   wave of the lattice fluid, is not a tail that can be summed;
 * the changes have one sign and both ratios are <= ``max_ratio`` (0.9: a tail t^-a with
   a <= 0.15 is too slow for the sum to be trusted, and the run goes on until ``max_steps``);
+* the decay is not slowing down: neither ratio exceeds its value at the last check before
+  3t/4 by more than ``ratio_slack`` (a slower mode surfacing; the 5.2 bed at step 280);
 
 or when Q stayed within ``noise_fraction`` x tolerance over the whole second half (the
 floor: at steady state to round-off the changes have no sign).
@@ -77,6 +79,9 @@ class SteadyStateMonitor:
         The floor, as a fraction of the tolerance: a range of Q over the last half of
         the run below ``noise_fraction`` x tolerance x |Q| is steady, and so much
         wiggle is allowed in the monotonicity test.
+    ratio_slack : float
+        How much either ratio may exceed its value at 3t/4 before the decay counts as
+        slowing down.
 
     A tail Q = 1 - (1 + t / 100)^-1 (a = 1, rho = 1/2) stops soon after 1 - Q falls below
     the tolerance, 1e-3, at step 99,900:
