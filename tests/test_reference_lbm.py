@@ -318,3 +318,20 @@ def test_packed_bed_permeability_barely_depends_on_the_relaxation_rate(lbm_avail
     assert abs(change) < 5e-6, change
     # and the point of the rule: fewer steps
     assert fast.steps < 0.5 * plain.steps, (fast.steps, plain.steps)
+
+
+def test_a_given_lattice_force_sets_the_lattice_velocity(lbm_available):
+    from reference.lbm import lbm_plane_channel
+
+    # plane Poiseuille flow is exact for the lattice at any Re (the u^2 terms vanish in a
+    # parallel flow): k is the same at the chosen force and at 20 times it, and the
+    # lattice speed is the parabola g y (H - y) / (2 nu) at the nodes next to the middle,
+    # y = H/2 -+ 1/2: g (H^2 - 1) / (8 nu) in lattice units (H = 8 cells)
+    chosen = lbm_plane_channel(HEIGHT, 8, wall="bounce-back", **FREE).lbm
+    force = 20.0 * chosen.lattice_force
+    given = lbm_plane_channel(HEIGHT, 8, wall="bounce-back", lattice_force=force, **FREE).lbm
+    assert given.lattice_force == force
+    assert given.permeability == pytest.approx(chosen.permeability, rel=1e-5)
+    assert given.max_lattice_velocity == pytest.approx(force * (8**2 - 1) / (8 * given.lattice_viscosity), rel=1e-5)
+    with pytest.raises(ValueError, match="lattice_force"):
+        lbm_plane_channel(HEIGHT, 8, lattice_force=0.0, **FREE)
