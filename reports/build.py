@@ -250,7 +250,8 @@ CAPTIONS = {
 BED_PERMEABILITY_TITLE = "Packed-bed permeability against D/dp (seed Figs 6-7 redone)"
 BED_DARCY_TITLE = "Packed-bed pressure gradient against superficial velocity (seed Fig. 5 redone)"
 BED_PROFILE_TITLE = "Packed-bed porosity and axial velocity against wall distance (seed Fig. 8 redone)"
-BED_TABLE_TITLE = "Packed beds: relative difference of each correlation from the SPH and the FEM permeability"
+BED_TABLE_TITLE = "Packed beds: relative difference of each correlation from each backend's permeability"
+BED_RANKING_TITLE = "Packed beds: the correlations closest to each backend's permeability"
 BED_STUDY_TITLE = "Packed-bed resolution study: SPH against FEM on one packing"
 CAPTIONS.update({
     BED_PERMEABILITY_TITLE: (
@@ -275,9 +276,10 @@ CAPTIONS.update({
         "LBM voxels) and the local superficial axial velocity sum V u_z / V_annulus over U (bins of one particle "
         "spacing or one voxel), at the run's last state."),
     BED_TABLE_TITLE: (
-        "|k_correlation - k| / k over the beds of the sweep, k from SPH (finest run per bed) and, in its own "
+        "|k_correlation - k| / k over the beds of the sweep, k from SPH (finest run per bed) and, in their own "
         "rows, from the FEM on the same packings (validation.adapters.fem.fem_packed_bed: spheres shrunk by 1 %, "
-        "which reference.bed measures to raise k by ~11 %, and a mesh error of a few %). The seed's columns are "
+        "which reference.bed measures to raise k by ~11 %, and a mesh error of a few %) and from the LBM on the "
+        "same packings (spheres not shrunk, half-way walls; docs/2026-12-17-lbm.md). The seed's columns are "
         "its SPH against its tomography beds. Where the SPH is under-resolved (see the resolution study) its "
         "rows measure the SPH error as much as the correlations'; the FEM rows are the better-resolved "
         "comparison, over the D/dp they cover. In the Darcy limit Mehta-Hawley's and Reichelt's permeabilities "
@@ -286,6 +288,11 @@ CAPTIONS.update({
         "the seed has Reichelt 50 % / 26 % (average / median), Foumeny 87 % / 91 % and the others 160-344 % "
         "median. 'resolved beds' counts the runs at or beyond the resolution the suite measured to resolve "
         "a bed (validation.resolution)."),
+    BED_RANKING_TITLE: (
+        "From the table above, per backend: the two correlations with the smallest median difference (Ergun "
+        "apart, since it has no wall term) and Ergun's. The seed found Reichelt closest to its SPH (median "
+        "26 %); the last column says whether each backend's permeabilities agree on that. Only the rows with "
+        "resolved beds say what the correlations are worth; the others measure the backend's own error too."),
     BED_STUDY_TITLE: (
         "D/dp = 5.2, 3.25 d_p long (validation.study.instances.BED_STUDY): the same 75 spheres at every SPH "
         "resolution and in the FEM mesh (spheres shrunk by 1 %). The Richardson value and its GCI are from "
@@ -328,6 +335,9 @@ def collect_report(table: pd.DataFrame, tier: str) -> Report:
             notes.append(f"table '{BED_TABLE_TITLE}': no packed-bed run in this campaign")
         else:
             tables.append((BED_TABLE_TITLE, bed_table))
+            ranking = figures.bed_correlation_ranking(bed_table)
+            if ranking is not None:
+                tables.append((BED_RANKING_TITLE, ranking))
     for title, make in candidates:
         try:
             fig = make()

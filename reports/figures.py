@@ -37,6 +37,7 @@ __all__ = [
     "bed_darcy_figure",
     "bed_permeability_figure",
     "bed_profile_figure",
+    "bed_correlation_ranking",
     "bed_resolution_figure",
     "bed_study_convergence",
     "bed_study_runs",
@@ -466,6 +467,43 @@ def bed_profile_figure(table: pd.DataFrame) -> Figure | None:
     ax.legend(handles[0] + handles2[0], handles[1] + handles2[1], fontsize=7, loc="upper right")
     ax.set_title(f"{row_label(first)}: porosity and velocity against wall distance (seed Fig. 8)", fontsize=9)
     return fig
+
+
+def bed_correlation_ranking(differences: pd.DataFrame) -> pd.DataFrame | None:
+    """Which correlations hold for the beds, per backend: the two closest by median difference.
+
+    ``differences`` is :func:`bed_correlation_table`'s table.  One row per backend: the
+    beds and how many of them are resolved, the closest and the second closest correlation
+    with their median |k_corr - k| / k [%], Ergun's, and whether the closest is the seed's
+    (Reichelt, median 26 %, the smallest of the seed's statistics).  None for an empty table.
+
+    >>> table = pd.DataFrame({"against": ["lbm"] * 3, "correlation": ["Ergun", "Reichelt", "Cheng"],
+    ...                       "beds": [8] * 3, "resolved beds": [8] * 3,
+    ...                       "median difference [%]": [22.0, 6.5, 9.0]})
+    >>> row = bed_correlation_ranking(table).iloc[0]
+    >>> row["closest"], row["second"], row["closest is the seed's"]
+    ('Reichelt (6.5 %)', 'Cheng (9 %)', 'yes')
+    """
+    if differences is None or differences.empty:
+        return None
+    seed_best = min(SEED_CORRELATION_DIFFERENCES, key=lambda name: float(SEED_CORRELATION_DIFFERENCES[name][1]))
+    records = []
+    for backend, block in differences.groupby("against", sort=False):
+        ranked = block[block["correlation"] != "Ergun"].sort_values("median difference [%]")
+        if ranked.empty:
+            continue
+        ergun = block[block["correlation"] == "Ergun"]["median difference [%]"]
+
+        def named(row):
+            return f"{row['correlation']} ({row['median difference [%]']:g} %)"
+
+        records.append({
+            "backend": backend, "beds": int(block["beds"].max()), "resolved beds": int(block["resolved beds"].max()),
+            "closest": named(ranked.iloc[0]), "second": named(ranked.iloc[1]) if len(ranked) > 1 else "-",
+            "Ergun median [%]": float(ergun.iloc[0]) if not ergun.empty else float("nan"),
+            "closest is the seed's": "yes" if ranked.iloc[0]["correlation"] == seed_best else "no",
+        })
+    return pd.DataFrame(records) if records else None
 
 
 def bed_correlation_table(table: pd.DataFrame) -> pd.DataFrame | None:

@@ -241,6 +241,12 @@ def test_report_draws_the_bed_figures_and_table():
     for title in (build.BED_PERMEABILITY_TITLE, build.BED_DARCY_TITLE, build.BED_PROFILE_TITLE):
         assert title in titles
     assert report.tables and report.tables[0][0] == build.BED_TABLE_TITLE
+    # the ranking drawn from it: the SPH's closest correlation, by median, is the table's
+    assert report.tables[1][0] == build.BED_RANKING_TITLE
+    ranking = report.tables[1][1].set_index("backend").loc["sph"]
+    sph = differences[(differences["against"] == "sph") & (differences["correlation"] != "Ergun")]
+    best = sph.sort_values("median difference [%]").iloc[0]
+    assert ranking["closest"].startswith(best["correlation"] + " (")
     assert "Reichelt" in build.render_html(report)
 
 
