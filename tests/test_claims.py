@@ -280,3 +280,15 @@ def test_lbm_table_claim_fails_without_an_error_estimate_and_on_a_wide_band():
     assert claim.passed is False and "above" in claim.note
     two, case = _lbm_study([4.0, 4.1], resolutions=(8, 12))
     assert claims_module.lbm_table_claim(two, "c", "s", case, "K", 4.1, 0.0).passed is None
+
+
+def test_every_lbm_table_claim_has_a_three_level_study_in_the_paper_tier():
+    from validation.study.instances import LBM_CYLINDER_FRACTIONS, PAPER_SPHERE_FRACTIONS
+    from validation.study.tiers import tier_specs
+
+    specs = [s for s in tier_specs("paper") if s.backend == "lbm"]
+    for name, fractions in (("sphere-array", PAPER_SPHERE_FRACTIONS), ("cylinder-array", LBM_CYLINDER_FRACTIONS)):
+        for c in fractions:
+            levels = {s.resolution for s in specs
+                      if s.case.cli_name == name and s.case.solid_fraction == c}
+            assert len(levels) >= 3, (name, c, levels)

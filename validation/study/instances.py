@@ -26,7 +26,8 @@ __all__ = [
     "LBM_BED_RESOLUTIONS",
     "LBM_CHANNEL_RESOLUTIONS",
     "LBM_CYLINDER_FRACTIONS",
-    "LBM_CYLINDER_RESOLUTIONS",
+    "LBM_CYLINDER_STUDIES",
+    "LBM_SPHERE_STUDIES",
     "LBM_FINE_BED_RATIOS",
     "LBM_QUICK_BED_RESOLUTION",
     "LBM_SPHERE_RESOLUTIONS",
@@ -106,10 +107,15 @@ STEADY_CHANNEL = PlanePoiseuille(time=5.0)
 #: Voxels per diameter of the lattice-Boltzmann resolution studies: the quick tier's sphere
 #: cell and the paper tier's beds (docs/2026-12-17-lbm.md: K -1.7 / -1.1 / -0.5 % at 8 / 12 / 16).
 LBM_SPHERE_RESOLUTIONS = (8.0, 12.0, 16.0)
-#: Voxels per diameter of the LBM cylinder-array study against Sangani & Acrivos (2D, cheap;
-#: Bouzidi at c = 0.2: -0.42 / -0.39 / -0.04 % at 16 / 32 / 64, docs/2026-12-17-lbm.md).
-LBM_CYLINDER_RESOLUTIONS = (16.0, 32.0, 64.0)
-LBM_CYLINDER_FRACTIONS = PAPER_CYLINDER_FRACTIONS
+#: Voxels per diameter of the LBM studies against Zick & Homsy and Sangani & Acrivos, by solid
+#: fraction: dense arrays finer, because their gaps are narrow (a sphere array at c = 0.45 has
+#: a gap of 0.05 d, under one voxel at 16 per diameter: K -4.4 % there, -1.1 % at 32) and their
+#: cells small (c = 0.45 at 32: 34^3 cells); dilute ones coarser, because their cells are large
+#: and slow to settle (cylinders at c = 0.05 and 64 per diameter did not settle in 200,000 steps).
+#: Measured: docs/2026-12-17-lbm.md, "The array tables".
+LBM_SPHERE_STUDIES = (((0.027, 0.064), (8.0, 12.0, 16.0)), ((0.125, 0.216, 0.343, 0.45), (16.0, 24.0, 32.0)))
+LBM_CYLINDER_STUDIES = (((0.05, 0.1), (8.0, 16.0, 32.0)), ((0.2, 0.3, 0.4, 0.5, 0.6), (16.0, 32.0, 64.0)))
+LBM_CYLINDER_FRACTIONS = tuple(c for fractions, _ in LBM_CYLINDER_STUDIES for c in fractions)
 LBM_CHANNEL_RESOLUTIONS = (8.0, 16.0, 32.0)
 LBM_QUICK_BED_RESOLUTION = 8.0
 LBM_BED_RESOLUTIONS = (8.0, 12.0, 16.0)

@@ -12,11 +12,11 @@ from validation.study.instances import (
     FEM_BED_SWEEP_RATIOS,
     LBM_BED_RESOLUTIONS,
     LBM_CHANNEL_RESOLUTIONS,
-    LBM_CYLINDER_FRACTIONS,
-    LBM_CYLINDER_RESOLUTIONS,
+    LBM_CYLINDER_STUDIES,
     LBM_FINE_BED_RATIOS,
     LBM_QUICK_BED_RESOLUTION,
     LBM_SPHERE_RESOLUTIONS,
+    LBM_SPHERE_STUDIES,
     LINEARITY_BED,
     PAPER_CYLINDER_FRACTIONS,
     PAPER_SPHERE_FRACTIONS,
@@ -110,11 +110,11 @@ def paper_tier() -> list[TierEntry]:
         TierEntry((BED_STUDY,), ("fem",), BED_STUDY_FEM_RESOLUTIONS),
         # The lattice Boltzmann on Zick & Homsy's table and on every seed bed (the FEM's
         # packing, spheres not shrunk), with the quick bed beside the FEM's 3-5 per d_p.
-        TierEntry(tuple(SphereArray(solid_fraction=c) for c in PAPER_SPHERE_FRACTIONS), ("lbm",),
-                  LBM_SPHERE_RESOLUTIONS),
+        *(TierEntry(tuple(SphereArray(solid_fraction=c) for c in fractions), ("lbm",), resolutions)
+          for fractions, resolutions in LBM_SPHERE_STUDIES),
         # and on Sangani & Acrivos' square cylinder arrays (validation.study.claims.lbm_table_claim)
-        TierEntry(tuple(CylinderArray(solid_fraction=c) for c in LBM_CYLINDER_FRACTIONS), ("lbm",),
-                  LBM_CYLINDER_RESOLUTIONS),
+        *(TierEntry(tuple(CylinderArray(solid_fraction=c) for c in fractions), ("lbm",), resolutions)
+          for fractions, resolutions in LBM_CYLINDER_STUDIES),
         TierEntry((QUICK_BED,), ("lbm",), LBM_BED_RESOLUTIONS),
         TierEntry(tuple(b for b in paper_beds() if b.diameter_ratio in LBM_FINE_BED_RATIOS), ("lbm",),
                   LBM_BED_RESOLUTIONS),
