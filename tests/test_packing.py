@@ -327,3 +327,16 @@ def test_csv_bad_columns_and_values(tmp_path):
         packing_from_csv(path)
     with pytest.raises(ValueError, match="sphere 1 "):
         packing_from_csv(write_csv(tmp_path / "i.csv", [GOOD_ROWS[0], (1.0, "abc", 0.5, 0.5)]))
+
+
+def test_a_run_that_jams_without_spheropack_saying_so_is_kept():
+    # D/dp = 5.2, L = 3.05 d_p, seed 0: a run stops at the collision cap with a reduced
+    # pressure of ~1e16 (jammed in substance); before JAMMED_REDUCED_PRESSURE this raised
+    from validation.beds.packing import JAMMED_REDUCED_PRESSURE
+
+    bed = random_packing(5.2, DP, 3.05 * DP, seed=0)
+    assert JAMMED_REDUCED_PRESSURE >= 1e12
+    bed.validate(overlap_tolerance=0.0)
+    assert bed.max_overlap() <= 0.0
+    assert np.all(bed.radial_offsets() + bed.radii <= 0.5 * bed.tube_diameter)
+    assert 0.38 < bed.porosity() < 0.46  # the seed's 5.2 beds, Foumeny 0.42-0.44

@@ -286,6 +286,11 @@ def packing_from_csv(
     return packing
 
 
+#: Reduced pressure above which a Lubachevsky-Stillinger run counts as jammed (see
+#: :func:`random_packing`): at 1e12 the solid fraction is within about 1e-12 of jamming.
+JAMMED_REDUCED_PRESSURE = 1e12
+
+
 def random_packing(
     d_ratio: float,
     particle_diameter: float,
@@ -360,22 +365,26 @@ def random_packing(
     # D/dp = 5.2 and 10.4, growth rates 0.02 and 1); ten times that bounds the run time
     # should a run fail to jam (spheropack then raises PackingError, strict=True).
     jamming = [spheropack.stop.Jammed(), spheropack.stop.Collisions(per_particle=4e4)]
-    jammed = spheropack.pack(
-        n=n_first, radii=0.5, container=container, density="max", seed=int(seeds[0]), growth_rate=growth_rate,
-        stop=jamming, strict=True,
-    )
+
+    def pack_until_jammed(**run):
+        try:
+            return spheropack.pack(**run, radii=0.5, container=container, density="max", growth_rate=growth_rate,
+                                   stop=jamming, strict=True)
+        except spheropack.PackingError as error:
+            # The reduced pressure of hard spheres diverges as the packing jams (as
+            # 1 / (phi_J - phi)); a run stopped by the collision cap at a pressure above
+            # JAMMED_REDUCED_PRESSURE is jammed in substance, though spheropack's Jammed
+            # test, which watches the pressure settle, did not say so (met at D/dp = 5.2,
+            # L = 3.05 d_p, seed 0: status 'collisions', reduced pressure 8.7e15).
+            partial = error.packing
+            if partial.status == "collisions" and partial.reduced_pressure > JAMMED_REDUCED_PRESSURE:
+                return partial
+            raise
+
+    jammed = pack_until_jammed(n=n_first, seed=int(seeds[0]))
     n = int(math.floor(0.995 * jammed.density * container.volume / sphere_volume))
     for attempt in range(1, 7):
-        run = spheropack.pack(
-            n=n,
-            radii=0.5,
-            container=container,
-            density="max",
-            seed=int(seeds[attempt]),
-            growth_rate=growth_rate,
-            stop=jamming,
-            strict=True,
-        )
+        run = pack_until_jammed(n=n, seed=int(seeds[attempt]))
         if float(np.min(run.radii)) >= 0.5:
             break
         n = int(n * 0.995)
