@@ -28,7 +28,6 @@ __all__ = [
     "LBM_CYLINDER_FRACTIONS",
     "LBM_CYLINDER_STUDIES",
     "LBM_SPHERE_STUDIES",
-    "LBM_FINE_BED_RATIOS",
     "LBM_QUICK_BED_RESOLUTION",
     "LBM_SPHERE_RESOLUTIONS",
     "PAPER_CYLINDER_FRACTIONS",
@@ -118,11 +117,10 @@ LBM_CYLINDER_STUDIES = (((0.05, 0.1), (8.0, 16.0, 32.0)), ((0.2, 0.3, 0.4, 0.5, 
 LBM_CYLINDER_FRACTIONS = tuple(c for fractions, _ in LBM_CYLINDER_STUDIES for c in fractions)
 LBM_CHANNEL_RESOLUTIONS = (8.0, 16.0, 32.0)
 LBM_QUICK_BED_RESOLUTION = 8.0
+#: Every seed bed at each (the case packings are 2.2 d_p long, so 15.1 at 16 per d_p is 2.1
+#: million cells, and the steady-state test of reference.lbm.steady stops a bed in 1100-5600
+#: steps: docs/2026-12-17-lbm.md, session 9).
 LBM_BED_RESOLUTIONS = (8.0, 12.0, 16.0)
-#: The seed's beds the paper tier runs at every resolution of LBM_BED_RESOLUTIONS; the
-#: others at the two coarser ones (16 per d_p at D/dp = 15.1 is ~5.7 million cells, hours on
-#: 2 cores at the measured 4-8 MLUPS).
-LBM_FINE_BED_RATIOS = (5.2, 5.8, 6.6, 7.5)
 
 
 def paper_beds() -> tuple[PackedBed, ...]:

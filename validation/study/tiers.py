@@ -13,7 +13,6 @@ from validation.study.instances import (
     LBM_BED_RESOLUTIONS,
     LBM_CHANNEL_RESOLUTIONS,
     LBM_CYLINDER_STUDIES,
-    LBM_FINE_BED_RATIOS,
     LBM_QUICK_BED_RESOLUTION,
     LBM_SPHERE_RESOLUTIONS,
     LBM_SPHERE_STUDIES,
@@ -116,10 +115,7 @@ def paper_tier() -> list[TierEntry]:
         *(TierEntry(tuple(CylinderArray(solid_fraction=c) for c in fractions), ("lbm",), resolutions)
           for fractions, resolutions in LBM_CYLINDER_STUDIES),
         TierEntry((QUICK_BED,), ("lbm",), LBM_BED_RESOLUTIONS),
-        TierEntry(tuple(b for b in paper_beds() if b.diameter_ratio in LBM_FINE_BED_RATIOS), ("lbm",),
-                  LBM_BED_RESOLUTIONS),
-        TierEntry(tuple(b for b in paper_beds() if b.diameter_ratio not in LBM_FINE_BED_RATIOS), ("lbm",),
-                  LBM_BED_RESOLUTIONS[:2]),
+        TierEntry(paper_beds(), ("lbm",), LBM_BED_RESOLUTIONS),
     ]
 
 
