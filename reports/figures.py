@@ -469,6 +469,10 @@ def bed_profile_figure(table: pd.DataFrame) -> Figure | None:
     return fig
 
 
+def _named_median(row) -> str:
+    return f"{row['correlation']} ({row['median difference [%]']:g} %)"
+
+
 def bed_correlation_ranking(differences: pd.DataFrame) -> pd.DataFrame | None:
     """Which correlations hold for the beds, per backend: the two closest by median difference.
 
@@ -493,13 +497,10 @@ def bed_correlation_ranking(differences: pd.DataFrame) -> pd.DataFrame | None:
         if ranked.empty:
             continue
         ergun = block[block["correlation"] == "Ergun"]["median difference [%]"]
-
-        def named(row):
-            return f"{row['correlation']} ({row['median difference [%]']:g} %)"
-
         records.append({
             "backend": backend, "beds": int(block["beds"].max()), "resolved beds": int(block["resolved beds"].max()),
-            "closest": named(ranked.iloc[0]), "second": named(ranked.iloc[1]) if len(ranked) > 1 else "-",
+            "closest": _named_median(ranked.iloc[0]),
+            "second": _named_median(ranked.iloc[1]) if len(ranked) > 1 else "-",
             "Ergun median [%]": float(ergun.iloc[0]) if not ergun.empty else float("nan"),
             "closest is the seed's": "yes" if ranked.iloc[0]["correlation"] == seed_best else "no",
         })

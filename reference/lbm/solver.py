@@ -563,37 +563,39 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
     loop_time = 0.0
     interval = monitor.interval
     bar = _progress_bar(progress, shape)
-    while True:
-        t0 = time.perf_counter()
-        step.run(interval - 1)
-        loop_time += time.perf_counter() - t0
-        steps += interval
-        u, rho, elapsed = two_step_fields()
-        loop_time += elapsed
-        flow = float(u[..., flow_axis][fluid].sum())
-        if not math.isfinite(flow):
-            raise LBMUnstable(f"non-finite velocity after {steps} steps")
-        speed_max = float(np.sqrt((u[fluid]**2).sum(axis=1)).max())
-        if speed_max > 0.1:
-            raise LBMUnstable(f"max lattice speed {speed_max:.3g} > 0.1 after {steps} steps "
-                              f"(Mach limit); lower target_velocity or give a smaller "
-                              f"permeability_guess")
-        decision = monitor.add(steps, flow)
-        change = decision.change
-        if bar is not None:
-            bar.update(interval)
-            bar.set_postfix(mlups=f"{fluid.size * steps / loop_time / 1e6:.3g}",
-                            still_to_come="?" if decision.remaining is None else f"{decision.remaining:.1e}",
-                            refresh=False)
-        if decision.steady:
+    try:
+        while True:
+            t0 = time.perf_counter()
+            step.run(interval - 1)
+            loop_time += time.perf_counter() - t0
+            steps += interval
+            u, rho, elapsed = two_step_fields()
+            loop_time += elapsed
+            flow = float(u[..., flow_axis][fluid].sum())
+            if not math.isfinite(flow):
+                raise LBMUnstable(f"non-finite velocity after {steps} steps")
+            speed_max = float(np.sqrt((u[fluid]**2).sum(axis=1)).max())
+            if speed_max > 0.1:
+                raise LBMUnstable(f"max lattice speed {speed_max:.3g} > 0.1 after {steps} steps "
+                                  f"(Mach limit); lower target_velocity or give a smaller "
+                                  f"permeability_guess")
+            decision = monitor.add(steps, flow)
+            change = decision.change
             if bar is not None:
-                bar.close()
-            break
-        if steps >= max_steps:
-            raise LBMNotSteady(
-                f"flow rate still changing by {change:.2e} per {interval} steps after "
-                f"{steps} steps (tolerance {tolerance:g}); raise max_steps")
-        interval = decision.interval
+                bar.update(interval)
+                bar.set_postfix(mlups=f"{fluid.size * steps / loop_time / 1e6:.3g}",
+                                still_to_come="?" if decision.remaining is None else f"{decision.remaining:.1e}",
+                                refresh=False)
+            if decision.steady:
+                break
+            if steps >= max_steps:
+                raise LBMNotSteady(
+                    f"flow rate still changing by {change:.2e} per {interval} steps after "
+                    f"{steps} steps (tolerance {tolerance:g}); raise max_steps")
+            interval = decision.interval
+    finally:
+        if bar is not None:
+            bar.close()
 
     mass_drift = float(rho[fluid].sum() / n_fluid - 1.0)
     if abs(mass_drift) > max_mass_drift:

@@ -127,7 +127,7 @@ class SteadyStateMonitor:
         scale = abs(flow)
         if len(self.flows) < 2 or scale == 0.0:
             return SteadyDecision(False, self.interval, math.inf, None, None)
-        change = abs(self.flows[-1] - self.flows[-2]) / scale
+        change = float(abs(self.flows[-1] - self.flows[-2]) / scale)
         steps = np.asarray(self.steps, dtype=float)
         flows = np.asarray(self.flows)
         if steps[0] > step / 4.0 or np.count_nonzero(steps >= step / 4.0) < 8:
@@ -139,7 +139,7 @@ class SteadyStateMonitor:
         second = flows[steps >= step / 2.0]
         first = flows[(steps >= step / 4.0) & (steps <= step / 2.0)]
         if np.ptp(second) < slack:
-            return SteadyDecision(True, self.interval, float(change), None, 0.0)
+            return SteadyDecision(True, self.interval, change, None, 0.0)
         monotone = (np.ptp(second) <= abs(d2) + slack and np.ptp(first) <= abs(d1) + slack
                     and d1 * d2 > 0.0)
         if not monotone:
