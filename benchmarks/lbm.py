@@ -18,7 +18,7 @@ OMP_NUM_THREADS applies.
 case's default length (2.2 d_p), as :func:`reference.lbm.lbm_packed_tube` builds it (the tube
 plus one solid layer each side), and prints the projected time to steady state at
 ``--steady-steps`` steps (default 4000; the bed runs of docs/2026-12-17-lbm.md took
-1100-2600 steps at 8 voxels per d_p and more at finer ones).
+1100-3500 steps at 8 voxels per d_p and up to 7800 at 16).
 
 Measured 2026-12-17 (2-core machine shared with other jobs, gcc 12, lbmpy 2.0):
 see ``docs/2026-12-17-lbm.md``.

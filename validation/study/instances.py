@@ -118,8 +118,8 @@ LBM_CYLINDER_FRACTIONS = tuple(c for fractions, _ in LBM_CYLINDER_STUDIES for c 
 LBM_CHANNEL_RESOLUTIONS = (8.0, 16.0, 32.0)
 LBM_QUICK_BED_RESOLUTION = 8.0
 #: Every seed bed at each (the case packings are 2.2 d_p long, so 15.1 at 16 per d_p is 2.1
-#: million cells, and the steady-state test of reference.lbm.steady stops a bed in 1100-5600
-#: steps: docs/2026-12-17-lbm.md, session 9).
+#: million cells, and the steady-state test of reference.lbm.steady stops a bed in 1100-7800
+#: steps: docs/2026-12-17-lbm.md, "The seed's beds on their case packings").
 LBM_BED_RESOLUTIONS = (8.0, 12.0, 16.0)
 
 
