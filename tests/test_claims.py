@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -251,6 +252,26 @@ def test_the_resolved_sweep_claim_reads_only_resolved_sph_runs_beside_a_fem_run(
     assert claims_module.claim_beds_resolved_sph_vs_fem(pd.DataFrame(rows)).passed is None
 
 
+def test_the_resolved_sweep_against_the_lbm_reads_its_finest_level_and_says_when_it_does_not_fall():
+    from validation.study.instances import paper_beds
+
+    beds = paper_beds()
+    rows = [_row(beds[0], "sph", 80, permeability=1.04e-12, resolved=True),
+            *(_row(beds[0], "lbm", n, permeability=k) for n, k in ((8, 1.2e-12), (12, 1.1e-12), (16, 1.0e-12))),
+            _row(beds[3], "sph", 116, permeability=0.9e-12, resolved=True),
+            _row(beds[3], "lbm", 16, permeability=1.0e-12)]  # one LBM level: not read
+    claim = claims_module.claim_beds_resolved_sph_vs_lbm(pd.DataFrame(rows))
+    assert claim.passed is True and claim.measured == pytest.approx(1.04)
+    assert "not falling" not in claim.note
+    rows[0]["permeability"] = 1.16e-12  # 16 % above, as measured at D/dp = 5.2
+    assert claims_module.claim_beds_resolved_sph_vs_lbm(pd.DataFrame(rows)).passed is False
+    rows[2]["permeability"] = 0.9e-12  # an LBM series that does not fall: said, as its reading then fails
+    assert "not falling with resolution at D/dp = 5.2" in claims_module.claim_beds_resolved_sph_vs_lbm(
+        pd.DataFrame(rows)).note
+    rows[0]["resolved"] = False
+    assert claims_module.claim_beds_resolved_sph_vs_lbm(pd.DataFrame(rows)).passed is None
+
+
 def _lbm_study(values, resolutions=(8, 12, 16), case=None):
     case = case or SphereArray(solid_fraction=0.125)
     return pd.DataFrame([_row(case, "lbm", n, K=k) for n, k in zip(resolutions, values)]), case
@@ -268,6 +289,26 @@ def test_lbm_table_claim_judges_the_table_against_the_gci_band():
     # a table value outside that band (the runs converging to 1 % above it) fails
     outside = claims_module.lbm_table_claim(table, "c", "s", case, "K", 4.2921 / 1.01, 0.0)
     assert outside.passed is False
+
+
+
+def test_lbm_table_claim_takes_the_least_squares_band_from_four_runs_on():
+    from validation.convergence import least_squares_uncertainty
+
+    # second order with a scatter of +-0.05 % about it, as the lattice positions leave it
+    resolutions = (12, 14, 16, 19, 22, 26)
+    scatter = 5e-4 * np.array([1, -1, 1, -1, 1, -1])
+    values = [4.2921 * (1.0 - 2.0 * n**-2) * (1.0 + e) for n, e in zip(resolutions, scatter)]
+    table, case = _lbm_study(values, resolutions)
+    study = least_squares_uncertainty([1 / n for n in resolutions], values)
+    inside = claims_module.lbm_table_claim(table, "c", "s", case, "K", 4.2921, 0.0)
+    assert inside.passed is True and inside.tolerance == pytest.approx(study.relative_uncertainty)
+    assert "least squares over 6 runs" in inside.note
+    assert claims_module.lbm_table_claim(table, "c", "s", case, "K", 4.2921 * 1.02, 0.0).passed is False
+    # scatter with no trend (a centred sphere's K from one voxel count to the next): a wide band, failed
+    noise, case = _lbm_study([4.25 * (1.0 + 4e-3 * (-1) ** i) for i in range(6)], resolutions)
+    claim = claims_module.lbm_table_claim(noise, "c", "s", case, "K", 4.25, 0.0)
+    assert claim.passed is False and "above" in claim.note
 
 
 def test_lbm_table_claim_fails_without_an_error_estimate_and_on_a_wide_band():

@@ -14,6 +14,7 @@ from validation.convergence import (
     fit_order_loglog,
     grid_convergence_index,
     observed_order,
+    least_squares_uncertainty,
     richardson_extrapolate,
     spacing_from_counts,
 )
@@ -279,3 +280,38 @@ def test_order_outside_bracket_is_an_error_not_a_number():
     # the same with unequal ratios goes through the root finder
     with pytest.raises(ValueError, match="outside"):
         observed_order([0.1, 0.2, 0.3], f)  # p near 100
+
+
+# --- least squares over four or more grids (Eca & Hoekstra 2014) ------------------------
+
+
+@settings(max_examples=30, deadline=None)
+@given(order=st.floats(0.6, 2.0), exact=st.floats(0.5, 5.0), coefficient=st.floats(-3.0, 3.0).filter(
+    lambda c: abs(c) > 0.05))
+def test_least_squares_recovers_a_power_law_and_bounds_its_error(order, exact, coefficient):
+    h = np.array([0.05, 0.06, 0.075, 0.09, 0.11])
+    study = least_squares_uncertainty(h, exact + coefficient * h**order)
+    assert study.fit == "power"
+    assert study.order == pytest.approx(order, rel=1e-4)
+    assert study.extrapolated == pytest.approx(exact, rel=1e-6, abs=1e-9)
+    # exact data: sigma ~ 0, so U = 1.25 |phi_1 - phi_0|, which holds the true error
+    error = abs(coefficient) * 0.05**order
+    assert study.uncertainty == pytest.approx(1.25 * error, rel=1e-4)
+
+
+def test_least_squares_falls_back_to_a_fixed_order_outside_its_range():
+    h = np.array([0.1, 0.12, 0.15, 0.2])
+    study = least_squares_uncertainty(h, 1.0 + 5.0 * h**3)  # p = 3: the p = 2 fit, F_s = 3
+    assert study.fit == "p=2" and study.safety_factor == 3.0
+    assert study.uncertainty > 5.0 * 0.1**3  # still holds the error
+
+
+def test_least_squares_widens_the_band_when_the_scatter_exceeds_the_trend():
+    h = np.array([0.04, 0.045, 0.05, 0.055, 0.06, 0.065])
+    trend = 1.0 - 0.5 * h**2
+    scattered = trend + 5e-3 * np.array([1, -1, 1, -1, 1, -1])
+    smooth, noisy = least_squares_uncertainty(h, trend), least_squares_uncertainty(h, scattered)
+    assert noisy.sigma >= noisy.data_range
+    assert noisy.uncertainty > 3.0 * noisy.sigma > 10 * smooth.uncertainty
+    with pytest.raises(ValueError):
+        least_squares_uncertainty(h[:3], trend[:3])

@@ -205,6 +205,33 @@ def test_sphere_array_drag(lbm_available):
     assert lbm.permeability == pytest.approx(1e-3 * lbm.superficial_velocity / 1.0, rel=1e-12)
 
 
+
+def test_lattice_offsets_are_reproducible_and_refuse_a_count_below_one():
+    from reference.lbm import lattice_offsets
+
+    assert (lattice_offsets(5, 3, seed=2) == lattice_offsets(5, 3, seed=2)).all()
+    assert not (lattice_offsets(5, 3, seed=2) == lattice_offsets(5, 3, seed=3)).all()
+    with pytest.raises(ValueError, match="positions"):
+        lattice_offsets(0, 3)
+
+
+def test_array_drag_averaged_over_lattice_positions(lbm_available):
+    from reference.lbm import lattice_offsets, lbm_cylinder_array
+
+    centred = lbm_cylinder_array(0.2, 8, **FREE)
+    assert centred.drag_positions == (centred.drag,) and centred.drag_standard_error == 0.0
+    shifted = lbm_cylinder_array(0.2, 8, positions=3, position_seed=4, **FREE)
+    drags = np.array(shifted.drag_positions)
+    assert (shifted.offsets == lattice_offsets(3, 2, seed=4)).all()
+    assert shifted.drag == pytest.approx(drags.mean(), rel=1e-14)
+    assert shifted.drag_standard_error == pytest.approx(drags.std(ddof=1) / math.sqrt(3), rel=1e-12)
+    # the mean's permeability and superficial velocity are the mean drag's (F / (mu U) = L^2 / k)
+    assert shifted.cell_length**2 / shifted.permeability == pytest.approx(shifted.drag, rel=1e-12)
+    assert shifted.superficial_velocity == pytest.approx(shifted.permeability / 1e-3, rel=1e-12)
+    # the place of the solid on the lattice moves the drag: the scatter the mean removes
+    assert drags.max() - drags.min() > 1e-4 * drags.mean()
+
+
 def test_relaxation_rate_independence(lbm_available):
     from reference.lbm import lbm_sphere_array
 

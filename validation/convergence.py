@@ -55,11 +55,17 @@ and Engineering*, Hermosa; P. J. Roache (1994), J. Fluids Eng. 116, 405-413.
 F. Stern, R. V. Wilson, H. W. Coleman, E. G. Paterson (2001), "Comprehensive
 approach to verification and validation of CFD simulations - Part 1",
 J. Fluids Eng. 123(4), 793-802.
+
+L. Eca, M. Hoekstra (2014), "A procedure for the estimation of the numerical
+uncertainty of CFD calculations based on grid refinement studies", J. Comput.
+Phys. 262, 104-130 (:func:`least_squares_uncertainty`: four or more grids whose
+values scatter about a power law).
 """
 
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -75,6 +81,8 @@ __all__ = [
     "grid_convergence_index",
     "convergence_study",
     "fit_order_loglog",
+    "LeastSquaresStudy",
+    "least_squares_uncertainty",
 ]
 
 #: Roache's safety factors: three or more grids (observed order), two grids.
@@ -533,3 +541,98 @@ def fit_order_loglog(h, errors) -> tuple[float, float]:
         raise ValueError("errors must be finite and non-zero")
     slope, intercept = np.polyfit(np.log(hs), np.log(es), 1)
     return float(slope), float(math.exp(intercept))
+
+
+@dataclass(frozen=True)
+class LeastSquaresStudy:
+    """Result of :func:`least_squares_uncertainty` (values in the unit of the data).
+
+    ``fit``: "power" (order fitted), "p=1" or "p=2" (order fixed); ``order`` the
+    fitted or fixed p; ``extrapolated`` phi_0; ``finest`` phi_1 and ``fitted_finest``
+    the fit at h_1; ``sigma`` the standard deviation of the fit; ``data_range``
+    Delta phi; ``safety_factor`` F_s; ``uncertainty`` U (absolute) and
+    ``relative_uncertainty`` U / |phi_1|.
+    """
+
+    fit: str
+    order: float
+    extrapolated: float
+    finest: float
+    fitted_finest: float
+    sigma: float
+    data_range: float
+    safety_factor: float
+    uncertainty: float
+    relative_uncertainty: float
+
+
+def _fixed_order_fit(h, f, order):
+    design = np.column_stack([np.ones_like(h), h**order])
+    coefficients, *_ = np.linalg.lstsq(design, f, rcond=None)
+    return coefficients, design @ coefficients
+
+
+def least_squares_uncertainty(h, f) -> LeastSquaresStudy:
+    r"""Numerical uncertainty from four or more grids by least squares, after Eca & Hoekstra (2014).
+
+    Where the values scatter about a power law (a voxelised wall moves the solution
+    irregularly from one grid to the next), three grids give an order that is the
+    scatter's, and the GCI says little.  Eca & Hoekstra fit
+    :math:`\phi_i = \phi_0 + \alpha h_i^p` to all the grids by least squares and
+    widen the estimate by the fit's scatter.  This is their procedure with the
+    unweighted fits only:
+
+    1. Fit :math:`\phi_0, \alpha, p`.  With :math:`0.5 \le p < 2.1` keep it,
+       :math:`F_s = 1.25`; otherwise fit :math:`p = 1` and :math:`p = 2` with
+       :math:`p` fixed, keep the one of smaller standard deviation, :math:`F_s = 3`.
+    2. :math:`\sigma = \sqrt{\sum (\phi_i - \phi_{fit}(h_i))^2 / (n - m)}`
+       (:math:`m` fitted parameters), :math:`\Delta\phi = (\phi_{max} -
+       \phi_{min}) / (n - 1)`, :math:`\delta = |\phi_1 - \phi_0|`.
+    3. :math:`U = F_s \delta + \sigma + |\phi_1 - \phi_{fit}(h_1)|` when
+       :math:`\sigma < \Delta\phi`, else
+       :math:`U = 3 (\sigma / \Delta\phi) (\delta + \sigma + |\phi_1 - \phi_{fit}(h_1)|)`.
+
+    >>> study = least_squares_uncertainty([0.1, 0.125, 0.15, 0.2], [1.005, 1.0078125, 1.01125, 1.02])
+    >>> study.fit, round(study.order, 6), round(study.extrapolated, 9), round(study.uncertainty, 9)
+    ('power', 2.0, 1.0, 0.00625)
+    """
+    hs, fs = _sorted_fine_first(h, f, minimum=4)
+    n = hs.size
+
+    def power(x, phi0, alpha, p):
+        return phi0 + alpha * x**p
+
+    (coefficients_1, fitted_1), (coefficients_2, fitted_2) = (_fixed_order_fit(hs, fs, 1.0),
+                                                              _fixed_order_fit(hs, fs, 2.0))
+    # started from the better fixed-order fit, on h / h_1 so that alpha is of the size of the error
+    start_order = 2.0 if np.sum((fs - fitted_2) ** 2) <= np.sum((fs - fitted_1) ** 2) else 1.0
+    start = coefficients_2 if start_order == 2.0 else coefficients_1
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", scipy.optimize.OptimizeWarning)  # exact data: no covariance
+            (phi0, alpha, p), _ = scipy.optimize.curve_fit(
+                power, hs / hs[0], fs, p0=(start[0], start[1] * hs[0] ** start_order, start_order), maxfev=20000)
+        fitted = power(hs / hs[0], phi0, alpha, p)
+        free = bool(np.all(np.isfinite(fitted)))
+    except (RuntimeError, ValueError):
+        free = False
+    if free and 0.5 <= p < 2.1:
+        fit, order, safety, parameters = "power", float(p), 1.25, 3
+    else:
+        sigma_1 = np.sum((fs - fitted_1) ** 2)
+        sigma_2 = np.sum((fs - fitted_2) ** 2)
+        order = 2.0 if sigma_2 <= sigma_1 else 1.0
+        coefficients, fitted = (coefficients_2, fitted_2) if order == 2.0 else (coefficients_1, fitted_1)
+        fit, safety, parameters, phi0 = f"p={order:g}", 3.0, 2, float(coefficients[0])
+    sigma = float(np.sqrt(np.sum((fs - fitted) ** 2) / (n - parameters)))
+    data_range = float((fs.max() - fs.min()) / (n - 1))
+    delta = abs(float(fs[0]) - float(phi0))
+    misfit = abs(float(fs[0]) - float(fitted[0]))
+    if sigma < data_range:
+        uncertainty = safety * delta + sigma + misfit
+    else:
+        uncertainty = 3.0 * (sigma / data_range if data_range > 0 else math.inf) * (delta + sigma + misfit)
+    return LeastSquaresStudy(fit=fit, order=order, extrapolated=float(phi0), finest=float(fs[0]),
+                             fitted_finest=float(fitted[0]), sigma=sigma, data_range=data_range,
+                             safety_factor=safety, uncertainty=float(uncertainty),
+                             relative_uncertainty=float(uncertainty / abs(fs[0])) if fs[0] else math.inf)

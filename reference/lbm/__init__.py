@@ -28,6 +28,7 @@ from .cases import (
                      LBMChannelResult,
                      LBMPackedTubeResult,
                      LBMRandomArrayResult,
+                     lattice_offsets,
                      lbm_cylinder_array,
                      lbm_duct,
                      lbm_packed_tube,
@@ -38,5 +39,5 @@ from .cases import (
 )
 
 __all__ += ["LBMArrayResult", "LBMChannelResult", "LBMPackedTubeResult", "LBMRandomArrayResult",
-            "lbm_cylinder_array", "lbm_duct", "lbm_packed_tube", "lbm_pipe", "lbm_plane_channel",
+            "lattice_offsets", "lbm_cylinder_array", "lbm_duct", "lbm_packed_tube", "lbm_pipe", "lbm_plane_channel",
             "lbm_random_array", "lbm_sphere_array"]

@@ -37,7 +37,11 @@ class LBMArrayResult:
 
     ``voxels_per_diameter`` is the one used, d / dx (the cell holds a whole number
     of voxels, so it differs slightly from the one asked for unless L / d times it
-    is whole).  ``drag`` is K (spheres) or F / (mu U) (cylinders).
+    is whole).  ``drag`` is K (spheres) or F / (mu U) (cylinders): with more than one
+    lattice position, the mean over them (``drag_positions``, each the drag with the
+    solid shifted by ``offsets`` voxels), ``drag_standard_error`` the standard error of
+    that mean (0 for one position), and ``permeability`` the one of the mean drag.
+    ``lbm`` is the last position's run.
     """
 
     solid_fraction: float
@@ -47,11 +51,39 @@ class LBMArrayResult:
     permeability: float
     superficial_velocity: float
     drag: float
+    drag_positions: tuple = ()
+    drag_standard_error: float = 0.0
+    offsets: np.ndarray = field(default=None, repr=False)
     lbm: LBMResult = field(repr=False)
 
 
+def lattice_offsets(positions, dim, seed=0):
+    """Shifts of a solid against the lattice, in voxels, one row per position in [0, 1)^dim.
+
+    One position is no shift: the solid at the cell centre keeps the cell's symmetries.
+    More are a scrambled Halton sequence (scipy.stats.qmc, seeded), so that the positions
+    cover the voxel evenly and the same ``seed`` gives the same ones.  Why average over
+    them: a solid's voxelisation and link fractions q change irregularly with its place
+    on the lattice, and for one sphere in a cell that scatter (0.3 % in K at 16 voxels per
+    d, c = 0.125) is larger than the smooth discretisation error it hides; the mean over
+    positions converges at second order (docs/2026-12-17-lbm.md, "Lattice positions").
+
+    >>> lattice_offsets(1, 3).tolist()
+    [[0.0, 0.0, 0.0]]
+    >>> off = lattice_offsets(4, 2, seed=1); off.shape, bool(((0 <= off) & (off < 1)).all())
+    ((4, 2), True)
+    """
+    if positions < 1 or int(positions) != positions:
+        raise ValueError(f"positions must be a whole number >= 1, got {positions}")
+    if positions == 1:
+        return np.zeros((1, dim))
+    from scipy.stats import qmc
+
+    return qmc.Halton(d=dim, scramble=True, seed=seed).random(int(positions))
+
+
 def _array(dim, solid_fraction, voxels_per_diameter, viscosity, body_force_density,
-           cell_length, **solver_options):
+           cell_length, positions=1, position_seed=0, **solver_options):
     if dim == 3:
         if not 0.0 < solid_fraction < math.pi / 6.0:
             raise ValueError(f"solid_fraction must be in (0, pi/6), got {solid_fraction}")
@@ -62,41 +94,53 @@ def _array(dim, solid_fraction, voxels_per_diameter, viscosity, body_force_densi
         radius = cell_length * math.sqrt(solid_fraction / math.pi)
     n = max(1, round(voxels_per_diameter * cell_length / (2.0 * radius)))
     dx = cell_length / n
-    # centred in the cell, so that the voxel solid has the cell's symmetries
-    solids = Solids(centres=np.full((1, dim), 0.5 * cell_length), radii=[radius])
-    result = solve_lbm(solids, (0.0,) * dim, (cell_length,) * dim, dx, viscosity=viscosity,
-                       body_force_density=body_force_density, flow_axis=0, **solver_options)
-    k = result.permeability
-    drag = (cell_length**3 / (6.0 * math.pi * radius * k) if dim == 3
-            else cell_length**2 / k)
+    offsets = lattice_offsets(positions, dim, position_seed)
+
+    def drag_of(k):
+        return cell_length**3 / (6.0 * math.pi * radius * k) if dim == 3 else cell_length**2 / k
+
+    drags = []
+    for offset in offsets:
+        solids = Solids(centres=(0.5 * cell_length + offset * dx)[None, :], radii=[radius])
+        result = solve_lbm(solids, (0.0,) * dim, (cell_length,) * dim, dx, viscosity=viscosity,
+                           body_force_density=body_force_density, flow_axis=0, **solver_options)
+        drags.append(drag_of(result.permeability))
+    drag = float(np.mean(drags))
+    error = float(np.std(drags, ddof=1) / math.sqrt(len(drags))) if len(drags) > 1 else 0.0
+    k = drag_of(drag)  # the map K <-> k is its own inverse
     return LBMArrayResult(solid_fraction=float(solid_fraction), cell_length=float(cell_length),
                           radius=radius, voxels_per_diameter=2.0 * radius / dx,
-                          permeability=k, superficial_velocity=result.superficial_velocity,
-                          drag=drag, lbm=result)
+                          permeability=k, superficial_velocity=float(result.body_force_density * k / viscosity),
+                          drag=drag, drag_positions=tuple(float(d) for d in drags), drag_standard_error=error,
+                          offsets=offsets, lbm=result)
 
 
 def lbm_sphere_array(solid_fraction, voxels_per_diameter, viscosity=1e-3,
-                     body_force_density=1.0, cell_length=200e-6, **solver_options):
+                     body_force_density=1.0, cell_length=200e-6, positions=1, position_seed=0,
+                     **solver_options):
     """Simple cubic array of spheres on D3Q19: K = f L^3 / (6 pi mu a U).
 
     ``solid_fraction`` c in (0, pi/6); the cell of edge ``cell_length`` L (m) has
-    round(voxels_per_diameter L / d) voxels along each axis, the sphere at its centre.
-    Compare ``drag`` with :func:`reference.analytic.sphere_array_drag_zick_homsy`
+    round(voxels_per_diameter L / d) voxels along each axis, the sphere at its centre, or
+    with ``positions`` > 1 the mean over that many places on the lattice
+    (:func:`lattice_offsets`, ``position_seed``).  Compare ``drag`` with :func:`reference.analytic.sphere_array_drag_zick_homsy`
     (2.8419 at c = pi/48).  Measured convergence: ``docs/2026-12-17-lbm.md``.
     """
     return _array(3, solid_fraction, voxels_per_diameter, viscosity, body_force_density,
-                  cell_length, **solver_options)
+                  cell_length, positions, position_seed, **solver_options)
 
 
 def lbm_cylinder_array(solid_fraction, voxels_per_diameter, viscosity=1e-3,
-                       body_force_density=1.0, cell_length=200e-6, **solver_options):
+                       body_force_density=1.0, cell_length=200e-6, positions=1, position_seed=0,
+                       **solver_options):
     """Square array of cylinders on D2Q9 (flow across, along x): F/(mu U) = f L^2/(mu U).
 
-    ``solid_fraction`` c = pi a^2 / L^2 in (0, pi/4).  Compare ``drag`` with
+    ``solid_fraction`` c = pi a^2 / L^2 in (0, pi/4); ``positions`` as for
+    :func:`lbm_sphere_array`.  Compare ``drag`` with
     :func:`reference.analytic.cylinder_array_drag_sangani_acrivos`.
     """
     return _array(2, solid_fraction, voxels_per_diameter, viscosity, body_force_density,
-                  cell_length, **solver_options)
+                  cell_length, positions, position_seed, **solver_options)
 
 
 @dataclass(kw_only=True)

@@ -70,27 +70,44 @@ def _solver_record(result: Any) -> dict[str, Any]:
             "n_cells": int(math.prod(result.shape)), "wall_time_s": float(result.wall_time_s)}
 
 
+#: Places of the solid on the lattice an array's drag is averaged over
+#: (:func:`reference.lbm.cases.lattice_offsets`). One sphere's drag scatters with its
+#: place on the lattice by more than its smooth discretisation error (c = 0.125: 0.3 % at
+#: 16 voxels per d, between places; the centred sphere's K moves by up to 0.8 % from one
+#: voxel count to the next), which is why the arrays' three-level studies gave no usable
+#: order; the mean over 4 places converges smoothly, at second order
+#: (docs/2026-12-17-lbm.md, "Lattice positions"). Four: the standard error of the mean at
+#: 16 voxels per d is then 0.1 % (c = pi/48 and 0.125), below the errors the claims read.
+ARRAY_LATTICE_POSITIONS = 4
+
+
+def _array_record(result: Any, quantity: str) -> dict[str, Any]:
+    return {quantity: float(result.drag), f"{quantity}_standard_error": float(result.drag_standard_error),
+            f"{quantity}_positions": [float(d) for d in result.drag_positions],
+            "lattice_positions": len(result.drag_positions), "permeability": float(result.permeability),
+            "voxels_per_diameter": float(result.voxels_per_diameter), **_solver_record(result.lbm)}
+
+
 def _sphere_array(case: SphereArray, resolution: float) -> dict[str, Any]:
     result = _lbm().lbm_sphere_array(case.solid_fraction, resolution, viscosity=case.viscosity,
-                                     cell_length=case.cell_length, progress=show_progress())
+                                     cell_length=case.cell_length, positions=ARRAY_LATTICE_POSITIONS,
+                                     progress=show_progress())
     save_fields(result.lbm, "lbm-sphere-array")
     scale = case.superficial_velocity / result.superficial_velocity
-    return {"K": float(result.drag), "superficial_velocity": case.superficial_velocity,
+    return {**_array_record(result, "K"), "superficial_velocity": case.superficial_velocity,
             "pressure_gradient": float(result.lbm.body_force_density * scale),
             # C_d = 24 K / Re, as for the FEM (validation.references.drag_coefficient_from_K)
-            "drag_coefficient": 24.0 * float(result.drag) / case.re, "permeability": float(result.permeability),
-            "voxels_per_diameter": float(result.voxels_per_diameter), **_solver_record(result.lbm)}
+            "drag_coefficient": 24.0 * float(result.drag) / case.re}
 
 
 def _cylinder_array(case: CylinderArray, resolution: float) -> dict[str, Any]:
     result = _lbm().lbm_cylinder_array(case.solid_fraction, resolution, viscosity=case.viscosity,
-                                       cell_length=case.cell_length, progress=show_progress())
+                                       cell_length=case.cell_length, positions=ARRAY_LATTICE_POSITIONS,
+                                       progress=show_progress())
     save_fields(result.lbm, "lbm-cylinder-array")
     scale = case.superficial_velocity / result.superficial_velocity
-    return {"F_over_mu_U": float(result.drag), "superficial_velocity": case.superficial_velocity,
-            "pressure_gradient": float(result.lbm.body_force_density * scale),
-            "permeability": float(result.permeability), "voxels_per_diameter": float(result.voxels_per_diameter),
-            **_solver_record(result.lbm)}
+    return {**_array_record(result, "F_over_mu_U"), "superficial_velocity": case.superficial_velocity,
+            "pressure_gradient": float(result.lbm.body_force_density * scale)}
 
 
 def _channel_record(result: Any, name: str) -> dict[str, Any]:

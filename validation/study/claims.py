@@ -28,7 +28,12 @@ from validation.claims import (
     select_runs,
     why_missing,
 )
-from validation.convergence import convergence_study, grid_convergence_index, spacing_from_counts
+from validation.convergence import (
+    convergence_study,
+    grid_convergence_index,
+    least_squares_uncertainty,
+    spacing_from_counts,
+)
 from validation.references import reference_values
 from validation.study.instances import (
     BED_STUDY,
@@ -440,6 +445,49 @@ def claim_beds_resolved_sph_vs_fem(table: pd.DataFrame) -> Claim:
     return judge(name, statement, worst[1], 1.0, tolerance, source, note=note, **read)
 
 
+
+def claim_beds_resolved_sph_vs_lbm(table: pd.DataFrame) -> Claim:
+    """The resolved SPH sweep against the LBM on the same packings, wherever both exist.
+
+    The FEM of claim sph-beds-resolved-k-vs-fem shrinks its spheres by 1 %, which raises its
+    k by ~11 % (docs/2026-12-13-fem-bed.md); the LBM keeps them whole, so it is the
+    reference the SPH's resolution threshold should have been set against. Measured: the
+    ratio k_SPH / k_LBM farthest from 1 over the seed beds with a resolved SPH run and at
+    least two LBM levels, the LBM at its finest. Every LBM bed series measured falls with
+    resolution (docs/2026-12-17-lbm.md, "The seed's beds on their case packings"), so its
+    finest run lies above its limit and a ratio above 1 understates the SPH's excess; the
+    note names any series that does not fall, where that reading does not hold.
+    """
+    name = "sph-beds-resolved-k-vs-lbm"
+    statement = ("Resolved SPH (d_p >= 15.38 h) gives the permeability of the LBM at its finest on the same packing "
+                 "(spheres whole) within 5 % at every seed bed where both ran")
+    tolerance = 0.05
+    source = ("5 %: the accuracy the SPH bed threshold states (validation.adapters.sph, RUNNERS); nothing is added for "
+              "the LBM: its k falls with resolution, so its error can only make the measured excess smaller")
+    pairs, not_falling, all_rows = [], [], []
+    for bed in paper_beds():
+        rows, sph = finest_ok(table, bed, "sph", "permeability")
+        lbm_rows = select_runs(table, bed, "lbm")
+        all_rows += [rows, lbm_rows]
+        lbm_ok = lbm_rows[lbm_rows["status"] == "ok"] if not lbm_rows.empty else lbm_rows
+        if sph is None or not bool(sph.get("resolved")) or len(lbm_ok) < 2:
+            continue
+        k_lbm = lbm_ok["permeability"].to_numpy(float)
+        if not np.all(np.diff(k_lbm) < 0.0):
+            not_falling.append(f"{bed.diameter_ratio:g}")
+        pairs.append((bed.diameter_ratio, float(sph["permeability"]) / k_lbm[-1], float(lbm_ok["resolution"].iloc[-1])))
+    read = {"quantity": "permeability", "runs": run_labels(*all_rows)}
+    if not pairs:
+        return missing(name, statement, tolerance, source,
+                       "no seed bed has both a resolved SPH run and two LBM levels in the campaign", **read)
+    worst = max(pairs, key=lambda pair: abs(pair[1] - 1.0))
+    note = "k_SPH / k_LBM: " + ", ".join(f"{ratio:.3f} at D/dp = {r:g} (LBM {n:g} voxels per d_p)"
+                                        for r, ratio, n in pairs)
+    if not_falling:
+        note += f"; LBM k not falling with resolution at D/dp = {', '.join(not_falling)}"
+    return judge(name, statement, worst[1], 1.0, tolerance, source, note=note, **read)
+
+
 # --- Lattice Boltzmann (validation.adapters.lbm) -----------------------------------------
 
 _LBM_NOTE = "docs/2026-12-17-lbm.md"
@@ -484,8 +532,8 @@ def claim_lbm_bed_vs_fem(table: pd.DataFrame) -> Claim:
                       f"{float(lbm['permeability']) / float(fem['permeability']):.3f}", **read)
 
 
-#: The largest fine-grid GCI at which an LBM array study counts as converged enough to judge
-#: its table comparison: the quick cell's Bouzidi error at 8 voxels per diameter, 1.7 %
+#: The largest uncertainty (least-squares or fine-grid GCI, relative) at which an LBM array study
+#: counts as converged enough to judge its table comparison: the quick cell's Bouzidi error at 8 voxels per diameter, 1.7 %
 #: (docs/2026-12-17-lbm.md), times three; a wider band would pass against almost any table.
 LBM_ARRAY_MAX_GCI = 0.05
 
@@ -494,40 +542,53 @@ def lbm_table_claim(table: pd.DataFrame, name: str, statement: str, case: Case, 
                     table_value: float, rounding: float) -> Claim:
     """The LBM's finest value against a published table, within the LBM's own error estimate.
 
-    The tolerance is not chosen: it is the fine-grid convergence index (Celik et al. 2008,
-    F_s = 1.25, :func:`validation.convergence.grid_convergence_index`) of the three finest
-    LBM runs of ``case``, plus the table's rounding (relative).  The claim says that the
-    table lies inside the band the LBM's own resolution study puts around its finest value.
-    It fails where that band misses the table (converging to another value, or an error
-    estimate too small) and, so that a wide band cannot pass by itself, where the
-    convergence is not monotonic or the GCI exceeds LBM_ARRAY_MAX_GCI.
+    The tolerance is not chosen: it is the LBM's own numerical uncertainty of its finest
+    run plus the table's rounding (relative).  With four or more runs of ``case`` it is
+    the least-squares uncertainty of Eca & Hoekstra (2014) over all of them
+    (:func:`validation.convergence.least_squares_uncertainty`), which takes the scatter of
+    the runs about their power law into account; with three, the fine-grid convergence
+    index (Celik et al. 2008, F_s = 1.25, :func:`validation.convergence.grid_convergence_index`).
+    The spacing is 1 / ``voxels_per_diameter``, the resolution the lattice realised.  The
+    claim says that the table lies inside the band the LBM's own resolution study puts
+    around its finest value.  It fails where that band misses the table (converging to
+    another value, or an error estimate too small) and, so that a wide band cannot pass by
+    itself, where the study gives no estimate or one above LBM_ARRAY_MAX_GCI.
     """
-    source = (f"the LBM's fine-grid GCI (Celik et al. 2008) from its three finest runs plus the table's rounding "
-              f"{rounding:.2g}; at most {LBM_ARRAY_MAX_GCI:g} ({_LBM_NOTE})")
+    source = (f"the LBM's numerical uncertainty of its finest run (four or more runs: least squares, Eca & Hoekstra "
+              f"2014; three: the fine-grid GCI, Celik et al. 2008) plus the table's rounding {rounding:.2g}; at most "
+              f"{LBM_ARRAY_MAX_GCI:g} ({_LBM_NOTE})")
     rows = select_runs(table, case, "lbm")
     ok = rows[rows["status"] == "ok"] if not rows.empty else rows
     read = {"quantity": quantity, "runs": run_labels(rows)}
     if quantity not in ok or ok[quantity].notna().sum() < 3:
         return missing(name, statement, LBM_ARRAY_MAX_GCI, source,
                        why_missing(rows, "lbm", f"{case.cli_name} at 3 or more resolutions"), **read)
-    ok = ok[ok[quantity].notna()].sort_values("resolution").tail(3)
-    h = 1.0 / ok["resolution"].to_numpy(float)
+    ok = ok[ok[quantity].notna()].sort_values("resolution")
+    realised = ok["voxels_per_diameter"] if "voxels_per_diameter" in ok else ok["resolution"]
+    h = 1.0 / realised.fillna(ok["resolution"]).to_numpy(float)
     values = ok[quantity].to_numpy(float)
     finest = float(values[-1])
     resolutions = ", ".join(f"{r:g}" for r in ok["resolution"])
     try:
-        gci = float(grid_convergence_index(h, values))
+        if len(values) >= 4:
+            study = least_squares_uncertainty(h, values)
+            band = study.relative_uncertainty
+            what = (f"least squares over {len(values)} runs ({study.fit}, p {study.order:.2f}, extrapolated "
+                    f"{study.extrapolated:.5g}, sigma {study.sigma:.2g})")
+        else:
+            band = float(grid_convergence_index(h[-3:], values[-3:]))
+            what = "GCI_fine of the three finest"
     except ValueError as error:
         failed = f"no error estimate from resolutions {resolutions}: {error}"
     else:
-        failed = (None if gci <= LBM_ARRAY_MAX_GCI
-                  else f"GCI_fine {gci:.3g} above {LBM_ARRAY_MAX_GCI:g} at resolutions {resolutions}")
+        failed = (None if band <= LBM_ARRAY_MAX_GCI
+                  else f"uncertainty {band:.3g} ({what}) above {LBM_ARRAY_MAX_GCI:g} at resolutions {resolutions}")
     if failed is not None:
         # judged, and failed: a study without a usable error band says nothing about the table
         return dataclasses.replace(judge(name, statement, finest, table_value, 0.0, source, note=failed, **read),
                                    passed=False)
-    return judge(name, statement, finest, table_value, gci + rounding, source,
-                 note=f"resolutions {resolutions}: GCI_fine {gci:.3g}, error of the finest "
+    return judge(name, statement, finest, table_value, band + rounding, source,
+                 note=f"resolutions {resolutions}: uncertainty {band:.3g} ({what}), error of the finest "
                       f"{finest / table_value - 1.0:+.3g}", **read)
 
 
@@ -560,7 +621,8 @@ def _lbm_cylinder_claim(solid_fraction: float) -> Callable[[pd.DataFrame], Claim
 CLAIMS += [claim_bed_force_independence, claim_bed_porosity, claim_lbm_sphere_drag, claim_lbm_poiseuille_order]
 PAPER_BED_CLAIMS: list[Callable[[pd.DataFrame], Claim]] = [claim_lbm_bed_vs_fem, claim_beds_steady,
                                                            claim_bed_ergun_large_ratio,
-                                                           claim_bed_sph_vs_fem, claim_beds_resolved_sph_vs_fem]
+                                                           claim_bed_sph_vs_fem, claim_beds_resolved_sph_vs_fem,
+                                                           claim_beds_resolved_sph_vs_lbm]
 
 
 def _half_unit_of_last_digit(value: float) -> float:

@@ -107,13 +107,19 @@ STEADY_CHANNEL = PlanePoiseuille(time=5.0)
 #: cell and the paper tier's beds (docs/2026-12-17-lbm.md: K -1.7 / -1.1 / -0.5 % at 8 / 12 / 16).
 LBM_SPHERE_RESOLUTIONS = (8.0, 12.0, 16.0)
 #: Voxels per diameter of the LBM studies against Zick & Homsy and Sangani & Acrivos, by solid
-#: fraction: dense arrays finer, because their gaps are narrow (a sphere array at c = 0.45 has
-#: a gap of 0.05 d, under one voxel at 16 per diameter: K -4.4 % there, -1.1 % at 32) and their
-#: cells small (c = 0.45 at 32: 34^3 cells); dilute ones coarser, because their cells are large
-#: and slow to settle (cylinders at c = 0.05 and 64 per diameter did not settle in 200,000 steps).
-#: Measured: docs/2026-12-17-lbm.md, "The array tables".
-LBM_SPHERE_STUDIES = (((0.027, 0.064), (8.0, 12.0, 16.0)), ((0.125, 0.216, 0.343, 0.45), (16.0, 24.0, 32.0)))
-LBM_CYLINDER_STUDIES = (((0.05, 0.1), (8.0, 16.0, 32.0)), ((0.2, 0.3, 0.4, 0.5, 0.6), (16.0, 32.0, 64.0)))
+#: fraction: five or six levels each, for the least-squares uncertainty of
+#: validation.study.claims.lbm_table_claim (the drag of each level the mean over
+#: validation.adapters.lbm.ARRAY_LATTICE_POSITIONS places on the lattice).  Dense arrays finer,
+#: because their gaps are narrow (a sphere array at c = 0.45 has a gap of 0.05 d, under one voxel
+#: at 16 per diameter: K -4.4 % there, -1.1 % at 32) and their cells small (c = 0.45 at 32: 34^3
+#: cells); dilute ones coarser, because their cells are large and slow to settle (spheres at
+#: c = 0.027 and 16 per diameter: 33,000 steps; cylinders at c = 0.05 and 64 per diameter did
+#: not settle in 200,000).  Measured: docs/2026-12-17-lbm.md, "The array tables", "Lattice positions".
+LBM_SPHERE_STUDIES = (((0.027, 0.064), (8.0, 9.0, 10.0, 12.0, 14.0)),
+                      ((0.125, 0.216), (12.0, 14.0, 16.0, 19.0, 22.0, 26.0)),
+                      ((0.343, 0.45), (19.0, 22.0, 26.0, 32.0, 38.0)))
+LBM_CYLINDER_STUDIES = (((0.05, 0.1), (8.0, 11.0, 16.0, 22.0, 32.0)),
+                        ((0.2, 0.3, 0.4, 0.5, 0.6), (16.0, 22.0, 32.0, 45.0, 64.0)))
 LBM_CYLINDER_FRACTIONS = tuple(c for fractions, _ in LBM_CYLINDER_STUDIES for c in fractions)
 LBM_CHANNEL_RESOLUTIONS = (8.0, 16.0, 32.0)
 LBM_QUICK_BED_RESOLUTION = 8.0
