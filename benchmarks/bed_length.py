@@ -16,7 +16,7 @@ packing's porosity and over the longest L's k of the same seed.  The LBM is not 
 its error is nearly common to all L, so k(L) / k(L_max) is what the study reads.
 
 Columns: D/dp, L/dp, seed, spheres, porosity, rms_vs_longest, rms_vs_mueller, k [m^2],
-k/Ergun, k/k(L_max), LBM steps, wall [s].
+k/Ergun, k/Reichelt (both at the packing's porosity), k/k(L_max), LBM steps, wall [s].
 """
 
 from __future__ import annotations
@@ -61,7 +61,7 @@ def main(argv=None):
     lengths = sorted(args.lengths)
     lbm = get_backend("lbm") if args.lbm_voxels > 0 else None
     lbm_ratios = args.ratios if args.lbm_ratios is None else args.lbm_ratios
-    print("D/dp  L/dp  seed  spheres  porosity  rms_vs_longest  rms_vs_mueller  k[m2]  k/Ergun  k/k(Lmax)  "
+    print("D/dp  L/dp  seed  spheres  porosity  rms_vs_longest  rms_vs_mueller  k[m2]  k/Ergun  k/Reichelt  k/k(Lmax)  "
           "steps  wall[s]", flush=True)
     for ratio in args.ratios:
         for seed in args.seeds:
@@ -77,15 +77,16 @@ def main(argv=None):
                 if lbm is not None and seed in args.lbm_seeds and ratio in lbm_ratios:
                     start = time.perf_counter()
                     record = lbm.run(case, args.lbm_voxels)
-                    row.update(k=record["permeability"], ergun=record["ergun_permeability"], steps=record["steps"],
+                    row.update(k=record["permeability"], ergun=record["ergun_permeability"],
+                               reichelt=record["k_reichelt"], steps=record["steps"],
                                wall=time.perf_counter() - start)
                 rows[length] = row
                 longest = rows[lengths[-1]]
                 n = min(x.size, longest["x"].size)
                 rms_longest = rms_within_wall_zone(x[:n], eps[:n], longest["eps"][:n])
                 k = row.get("k")
-                k_text = (f"{k:.5g}  {k / row['ergun']:.4f}  {k / longest['k']:.4f}  {row['steps']}  "
-                          f"{row['wall']:.0f}") if k is not None and "k" in longest else "-  -  -  -  -"
+                k_text = (f"{k:.5g}  {k / row['ergun']:.4f}  {k / row['reichelt']:.4f}  {k / longest['k']:.4f}  {row['steps']}  "
+                          f"{row['wall']:.0f}") if k is not None and "k" in longest else "-  -  -  -  -  -"
                 print(f"{ratio:g}  {length:g}  {seed}  {row['spheres']}  {row['porosity']:.4f}  {rms_longest:.4f}  "
                       f"{row['rms_mueller']:.4f}  {k_text}", flush=True)
 
