@@ -13,8 +13,8 @@ from validation.convergence import (
     convergence_study,
     fit_order_loglog,
     grid_convergence_index,
-    observed_order,
     least_squares_uncertainty,
+    observed_order,
     richardson_extrapolate,
     spacing_from_counts,
 )

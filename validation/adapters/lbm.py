@@ -7,9 +7,10 @@ is solved at a unit body force density and scaled to the case's velocity, as the
 does (K and F/(mu U) do not depend on Re). The plane channel is steady only.
 
 Walls: interpolated bounce-back (Bouzidi) for the arrays and channels, where it
-converges monotonically (sphere array at c = pi/48: K -1.72 / -1.12 / -0.53 / -0.32 %
+converges monotonically (the centred sphere at c = pi/48: K -1.72 / -1.12 / -0.53 / -0.32 %
 at 8 / 12 / 16 / 24 voxels per diameter, against +4.1 / +2.2 / +3.0 / +1.1 % with
-half-way bounce-back); half-way bounce-back in beds, where it converges faster (D/dp =
+half-way bounce-back; an array's drag is the mean over ARRAY_LATTICE_POSITIONS places of
+the solid on the lattice, because one place scatters); half-way bounce-back in beds, where it converges faster (D/dp =
 5.2: k 1.93 / 1.71 / 1.64 / 1.62e-12 m^2 at 8-24 per d_p, Bouzidi 2.41 / 2.00 / 1.86 /
 1.77e-12: docs/2026-12-17-lbm.md). A bed is the packing the FEM meshes
 (:func:`validation.beds.geometry.case_packing`), spheres not shrunk, run at the relaxation
@@ -206,7 +207,8 @@ def _random_array(case: RandomArray, resolution: float) -> dict[str, Any]:
 RUNNERS: dict[type, Runner] = {
     SphereArray: Runner(_sphere_array, Resolution(
         "voxels_per_diameter", itself, 16.0, "1 % of Zick & Homsy's K",
-        "docs/2026-12-17-lbm.md: K -0.53 % at 16 voxels per diameter, c = pi/48, Bouzidi walls")),
+        "docs/2026-12-17-lbm.md: K -0.80 % at 16 voxels per diameter, c = pi/48, Bouzidi walls, the mean over "
+        "4 lattice positions")),
     CylinderArray: Runner(_cylinder_array, Resolution(
         "voxels_per_diameter", itself, 16.0, "0.5 % of Sangani & Acrivos' F/(mu U)",
         "docs/2026-12-17-lbm.md: -0.42 % at 16 voxels per diameter, c = 0.2")),

@@ -498,7 +498,8 @@ def claim_lbm_sphere_drag(table: pd.DataFrame) -> Claim:
         table, "lbm-sphere-array-K",
         "LBM drag K of a sphere in the seed's periodic cell (c = pi/48) matches the periodic-array value",
         SEED_SPHERE, "lbm", "K", "K_periodic", 1e-2,
-        f"{_LBM_NOTE}: Bouzidi walls, K -1.7 / -1.1 / -0.5 % at 8 / 12 / 16 voxels per diameter (monotonic)")
+        f"{_LBM_NOTE}: Bouzidi walls, the mean over 4 lattice positions, K -3.5 / -1.5 / -0.8 % at 8 / 12 / 16 "
+        "voxels per diameter (monotonic)")
 
 
 def claim_lbm_poiseuille_order(table: pd.DataFrame) -> Claim:
@@ -533,8 +534,10 @@ def claim_lbm_bed_vs_fem(table: pd.DataFrame) -> Claim:
 
 
 #: The largest uncertainty (least-squares or fine-grid GCI, relative) at which an LBM array study
-#: counts as converged enough to judge its table comparison: the quick cell's Bouzidi error at 8 voxels per diameter, 1.7 %
-#: (docs/2026-12-17-lbm.md), times three; a wider band would pass against almost any table.
+#: counts as converged enough to judge its table comparison: the seed cell's Bouzidi error at 8
+#: voxels per diameter (1.7 % centred, 3.5 % as the mean over lattice positions:
+#: docs/2026-12-17-lbm.md), the coarsest level the studies use, rounded up; a wider band would
+#: pass against almost any table.
 LBM_ARRAY_MAX_GCI = 0.05
 
 

@@ -104,7 +104,8 @@ FEM_BED_SWEEP_RATIOS = (5.8, 6.6)
 STEADY_CHANNEL = PlanePoiseuille(time=5.0)
 
 #: Voxels per diameter of the lattice-Boltzmann resolution studies: the quick tier's sphere
-#: cell and the paper tier's beds (docs/2026-12-17-lbm.md: K -1.7 / -1.1 / -0.5 % at 8 / 12 / 16).
+#: cell and the paper tier's beds (docs/2026-12-17-lbm.md: K -3.5 / -1.5 / -0.8 % at 8 / 12 / 16,
+#: the mean over four lattice positions).
 LBM_SPHERE_RESOLUTIONS = (8.0, 12.0, 16.0)
 #: Voxels per diameter of the LBM studies against Zick & Homsy and Sangani & Acrivos, by solid
 #: fraction: five or six levels each, for the least-squares uncertainty of
