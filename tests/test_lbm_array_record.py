@@ -16,6 +16,8 @@ def test_lbm_cylinder_array_record_is_the_mean_over_lattice_positions(lbm_availa
     assert record["lattice_positions"] == ARRAY_LATTICE_POSITIONS == each.size
     assert record["F_over_mu_U"] == pytest.approx(each.mean(), rel=1e-14)
     assert record["F_over_mu_U_standard_error"] == pytest.approx(each.std(ddof=1) / np.sqrt(each.size), rel=1e-12)
+    # the lattice has a whole number of cells per side: round(8 L / d) = 16 for c = 0.2 (L / d = 1.98)
+    assert record["lattice_voxels_per_diameter"] == pytest.approx(16 * (4 * 0.2 / np.pi) ** 0.5, rel=1e-12)
     assert record["permeability"] == pytest.approx(case.cell_length**2 / record["F_over_mu_U"], rel=1e-12)
     # Bouzidi walls approach every array table from below (docs/2026-12-17-lbm.md, "The array
     # tables"); at 8 voxels per diameter the mean is 3.2 % under Sangani & Acrivos' 51.53, and the

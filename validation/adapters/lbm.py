@@ -86,7 +86,9 @@ def _array_record(result: Any, quantity: str) -> dict[str, Any]:
     return {quantity: float(result.drag), f"{quantity}_standard_error": float(result.drag_standard_error),
             f"{quantity}_positions": [float(d) for d in result.drag_positions],
             "lattice_positions": len(result.drag_positions), "permeability": float(result.permeability),
-            "voxels_per_diameter": float(result.voxels_per_diameter), **_solver_record(result.lbm)}
+            # the lattice's own d / dx (a whole number of cells per side): the record's
+            # voxels_per_diameter is the resolution asked for (validation.resolution)
+            "lattice_voxels_per_diameter": float(result.voxels_per_diameter), **_solver_record(result.lbm)}
 
 
 def _sphere_array(case: SphereArray, resolution: float) -> dict[str, Any]:

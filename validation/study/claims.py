@@ -551,7 +551,8 @@ def lbm_table_claim(table: pd.DataFrame, name: str, statement: str, case: Case, 
     (:func:`validation.convergence.least_squares_uncertainty`), which takes the scatter of
     the runs about their power law into account; with three, the fine-grid convergence
     index (Celik et al. 2008, F_s = 1.25, :func:`validation.convergence.grid_convergence_index`).
-    The spacing is 1 / ``voxels_per_diameter``, the resolution the lattice realised.  The
+    The spacing is 1 / ``lattice_voxels_per_diameter``, the resolution the lattice realised
+    (the one asked for where a record lacks it).  The
     claim says that the table lies inside the band the LBM's own resolution study puts
     around its finest value.  It fails where that band misses the table (converging to
     another value, or an error estimate too small) and, so that a wide band cannot pass by
@@ -567,7 +568,7 @@ def lbm_table_claim(table: pd.DataFrame, name: str, statement: str, case: Case, 
         return missing(name, statement, LBM_ARRAY_MAX_GCI, source,
                        why_missing(rows, "lbm", f"{case.cli_name} at 3 or more resolutions"), **read)
     ok = ok[ok[quantity].notna()].sort_values("resolution")
-    realised = ok["voxels_per_diameter"] if "voxels_per_diameter" in ok else ok["resolution"]
+    realised = ok["lattice_voxels_per_diameter"] if "lattice_voxels_per_diameter" in ok else ok["resolution"]
     h = 1.0 / realised.fillna(ok["resolution"]).to_numpy(float)
     values = ok[quantity].to_numpy(float)
     finest = float(values[-1])
