@@ -14,6 +14,7 @@ def test_lbm_cylinder_array_record_is_the_mean_over_lattice_positions(lbm_availa
     record = get_backend("lbm").run(case, 8)
     each = np.asarray(record["F_over_mu_U_positions"])
     assert record["lattice_positions"] == ARRAY_LATTICE_POSITIONS == each.size
+    assert abs(record["lbm_step_alternation"]) < 1e-8  # no period-2 mode in an ordered array
     assert record["F_over_mu_U"] == pytest.approx(each.mean(), rel=1e-14)
     assert record["F_over_mu_U_standard_error"] == pytest.approx(each.std(ddof=1) / np.sqrt(each.size), rel=1e-12)
     # the lattice has a whole number of cells per side: round(8 L / d) = 16 for c = 0.2 (L / d = 1.98)

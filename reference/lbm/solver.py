@@ -141,7 +141,10 @@ class LBMResult:
     ``wall_time_s`` (the whole call).  ``velocity`` (SI, shape + (dim,), zero in
     solids) and ``solid`` (bool, shape) are the fields, kept out of the repr;
     ``flow_history`` the (step, sum of the axial lattice velocity over the fluid) pairs
-    of every check, how the run approached steady state.
+    of every check, how the run approached steady state.  ``step_alternation`` is the
+    relative difference of the flow rate between the last two steps, (Q_next - Q_now) /
+    mean: the size of the period-2 mode whose mean the fields are (0 to the steady
+    tolerance where there is none).
     """
 
     permeability: float
@@ -172,6 +175,7 @@ class LBMResult:
     wall_time_s: float
     memory_estimate_bytes: float
     n_threads: int
+    step_alternation: float
     velocity: np.ndarray = field(repr=False, compare=False)
     solid: np.ndarray = field(repr=False, compare=False)
     flow_history: tuple = field(default=(), repr=False, compare=False)
@@ -556,7 +560,9 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         step.run(1)
         elapsed = time.perf_counter() - t0
         u_next, rho_next = fields()
-        return 0.5 * (u_now + u_next), 0.5 * (rho_now + rho_next), elapsed
+        q_now, q_next = float(u_now[..., flow_axis][fluid].sum()), float(u_next[..., flow_axis][fluid].sum())
+        alternation = 2.0 * (q_next - q_now) / (q_next + q_now) if q_next + q_now else 0.0
+        return 0.5 * (u_now + u_next), 0.5 * (rho_now + rho_next), elapsed, alternation
 
     monitor = SteadyStateMonitor(tolerance=tolerance, interval=max(2, check_interval))
     steps = 0
@@ -569,7 +575,7 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
             step.run(interval - 1)
             loop_time += time.perf_counter() - t0
             steps += interval
-            u, rho, elapsed = two_step_fields()
+            u, rho, elapsed, alternation = two_step_fields()
             loop_time += elapsed
             flow = float(u[..., flow_axis][fluid].sum())
             if not math.isfinite(flow):
@@ -624,7 +630,7 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         check_interval=int(interval), steady_change=change,
         mlups=fluid.size * steps / loop_time / 1e6,
         wall_time_s=time.perf_counter() - start, memory_estimate_bytes=estimate,
-        n_threads=int(n_threads), velocity=u * scale, solid=inner_solid,
+        n_threads=int(n_threads), step_alternation=alternation, velocity=u * scale, solid=inner_solid,
         flow_history=tuple(zip(monitor.steps, monitor.flows)))
 
 

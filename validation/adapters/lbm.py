@@ -67,7 +67,7 @@ def _solver_record(result: Any) -> dict[str, Any]:
             "voxel_porosity": float(result.voxel_porosity), "max_lattice_velocity": float(result.max_lattice_velocity),
             "lattice_reynolds_number": float(result.reynolds_number), "mass_drift": float(result.mass_drift),
             "steady_change": float(result.steady_change), "lbm_wall": str(result.wall),
-            "lbm_omega_even": float(result.omega_even),
+            "lbm_omega_even": float(result.omega_even), "lbm_step_alternation": float(result.step_alternation),
             "n_cells": int(math.prod(result.shape)), "wall_time_s": float(result.wall_time_s)}
 
 
