@@ -425,10 +425,11 @@ def bed_darcy_figure(table: pd.DataFrame) -> Figure | None:
 def bed_profile_figure(table: pd.DataFrame) -> Figure | None:
     """The seed's Figure 8 redone: porosity and u/U against distance from the wall.
 
-    For the bed with the largest D/dp in the table (the seed shows 15.1): porosity of the
-    packing (exact annulus volumes), and per backend that ran it (the finest run of each)
-    its fluid fraction (SPH particles, LBM voxels) and the local superficial axial velocity
-    over the mean (annuli one SPH spacing or one voxel wide).
+    For the bed with the largest D/dp in the table (the seed shows 15.1; of the seed's slice
+    length where the table has it): porosity of the packing (exact annulus volumes), and per
+    backend that ran it (the finest run of each) its fluid fraction (SPH particles, LBM
+    voxels) and the local superficial axial velocity over the mean (annuli one SPH spacing or
+    one voxel wide).
     """
     rows = _bed_runs(table)
     if rows.empty or "profile_porosity" not in rows:
@@ -436,6 +437,12 @@ def bed_profile_figure(table: pd.DataFrame) -> Figure | None:
     rows = rows[rows["profile_porosity"].map(lambda value: isinstance(value, (list, np.ndarray)))]
     if rows.empty:
         return None
+    if "param_length_in_particle_diameters" in rows:
+        # the seed's slices where the campaign has them (long beds are other packings)
+        from validation.cases import PackedBed
+
+        seed_length = rows["param_length_in_particle_diameters"] == PackedBed().length_in_particle_diameters
+        rows = rows[seed_length] if seed_length.any() else rows
     largest = rows["param_diameter_ratio"].max()
     rows = rows[rows["param_diameter_ratio"] == largest]
     fig = Figure(figsize=(6.5, 4.5), layout="constrained")
@@ -511,7 +518,8 @@ def bed_correlation_table(table: pd.DataFrame) -> pd.DataFrame | None:
     """Average and median |k_corr - k| / k [%] per correlation over the beds, beside the seed's.
 
     One block of rows per backend (``against``: the permeability the correlations are
-    compared with, SPH first), the finest run per bed; Ergun (at each packing's porosity)
+    compared with, SPH first; per backend and bed length where the beds have more than one
+    length), the finest run per bed; Ergun (at each packing's porosity)
     is a row of each. The resolution-study bed (validation.study.instances.BED_STUDY) is left
     out: it is another packing at the sweep's smallest D/dp, drawn in its own figure, and
     would count D/dp = 5.2 twice. None without bed runs.
@@ -527,9 +535,16 @@ def bed_correlation_table(table: pd.DataFrame) -> pd.DataFrame | None:
     if rows.empty:
         return None
     records = []
-    backends = sorted(rows["backend"].unique(), key=lambda name: (name != "sph", name))
-    for backend in backends:
-        runs = rows[rows["backend"] == backend]
+    # beds of another length are other packings (the seed's 2.2 d_p slices pack differently from
+    # long beds: docs/2026-12-17-lbm.md, "The bed length"): a block of their own
+    lengths = (rows["param_length_in_particle_diameters"] if "param_length_in_particle_diameters" in rows
+               else pd.Series(np.nan, index=rows.index))
+    several = lengths.nunique(dropna=False) > 1
+    blocks = sorted(rows.groupby([rows["backend"], lengths], dropna=False).groups.items(),
+                    key=lambda item: (item[0][0] != "sph", item[0][0], item[0][1]))
+    for (name, length), index in blocks:
+        runs = rows.loc[index]
+        backend = f"{name}, {length:g} d_p" if several else name
         k = runs["permeability"].to_numpy(float)
         low, high = runs["param_diameter_ratio"].min(), runs["param_diameter_ratio"].max()
         ratios = f"{low:g}" if low == high else f"{low:g}-{high:g}"

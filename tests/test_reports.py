@@ -299,6 +299,21 @@ def test_permeability_figure_keeps_a_bed_of_another_length_apart():
     assert "sph, beds 2.2 d_p long, not resolved" in labels and "sph, beds 3.25 d_p long, not resolved" in labels
 
 
+
+def test_correlation_table_gives_long_beds_a_block_of_their_own():
+    from validation.study.instances import long_beds, paper_beds
+
+    slice_, long = paper_beds()[0], long_beds()[0]
+    quantities = dict(porosity=0.43, ergun_permeability=2.5e-12, k_reichelt=1.8e-12)
+    table = pd.DataFrame([_row(slice_, "lbm", 16, permeability=1.9e-12, **quantities),
+                          _row(long, "lbm", 12, permeability=1.5e-12, **quantities)])
+    blocks = figures.bed_correlation_table(table)
+    assert set(blocks["against"]) == {"lbm, 2.2 d_p", "lbm, 8.8 d_p"}
+    reichelt = blocks.set_index(["against", "correlation"])["median difference [%]"]
+    assert reichelt[("lbm, 8.8 d_p", "Reichelt")] == pytest.approx(20.0)  # |1.8 - 1.5| / 1.5
+    assert set(figures.bed_correlation_table(table.iloc[[0]])["against"]) == {"lbm"}
+
+
 def test_bed_resolution_study_is_drawn_and_tabulated_against_the_fem_on_its_packing():
     from validation.study.instances import BED_STUDY, QUICK_BED
 

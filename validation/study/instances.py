@@ -24,6 +24,8 @@ __all__ = [
     "CYLINDER_FRACTIONS",
     "FEM_BED_SWEEP_RATIOS",
     "LBM_BED_RESOLUTIONS",
+    "LBM_LONG_BED_RESOLUTIONS",
+    "LONG_BED_LENGTH",
     "LBM_CHANNEL_RESOLUTIONS",
     "LBM_CYLINDER_FRACTIONS",
     "LBM_CYLINDER_STUDIES",
@@ -40,6 +42,7 @@ __all__ = [
     "SEED_SPHERE",
     "SEED_SPH_RESOLUTION",
     "STEADY_CHANNEL",
+    "long_beds",
     "paper_beds",
     "seed_re_sweep",
 ]
@@ -128,6 +131,23 @@ LBM_QUICK_BED_RESOLUTION = 8.0
 #: million cells, and the steady-state test of reference.lbm.steady stops a bed in 1100-7800
 #: steps: docs/2026-12-17-lbm.md, "The seed's beds on their case packings").
 LBM_BED_RESOLUTIONS = (8.0, 12.0, 16.0)
+#: The length of a long bed, in particle diameters: the longest of the bed-length study
+#: (benchmarks/bed_length.py), where porosity and k have stopped changing with the period to
+#: within the scatter between packing seeds (docs/2026-12-17-lbm.md, "The bed length").  The
+#: seed's 2.2 d_p slices differ from it by -15 % to +31 % in k at equal resolution.
+LONG_BED_LENGTH = 8.8
+#: Voxels per d_p of the LBM on the long beds: 8.8 d_p costs four slices, so two levels.
+LBM_LONG_BED_RESOLUTIONS = (8.0, 12.0)
+
+
+def long_beds() -> tuple[PackedBed, ...]:
+    """The seed's eight D/dp as long beds (LONG_BED_LENGTH), at BED_SUPERFICIAL_VELOCITY.
+
+    >>> [bed.length_in_particle_diameters for bed in long_beds()][:2]
+    [8.8, 8.8]
+    """
+    return tuple(PackedBed(diameter_ratio=r, superficial_velocity=BED_SUPERFICIAL_VELOCITY,
+                           length_in_particle_diameters=LONG_BED_LENGTH) for r in SEED_DIAMETER_RATIOS)
 
 
 def paper_beds() -> tuple[PackedBed, ...]:

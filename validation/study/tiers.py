@@ -13,6 +13,7 @@ from validation.study.instances import (
     LBM_BED_RESOLUTIONS,
     LBM_CHANNEL_RESOLUTIONS,
     LBM_CYLINDER_STUDIES,
+    LBM_LONG_BED_RESOLUTIONS,
     LBM_QUICK_BED_RESOLUTION,
     LBM_SPHERE_RESOLUTIONS,
     LBM_SPHERE_STUDIES,
@@ -25,6 +26,7 @@ from validation.study.instances import (
     SEED_SPH_RESOLUTION,
     SEED_SPHERE,
     STEADY_CHANNEL,
+    long_beds,
     paper_beds,
     seed_re_sweep,
     sph_bed_sweep_resolutions,
@@ -116,6 +118,9 @@ def paper_tier() -> list[TierEntry]:
           for fractions, resolutions in LBM_CYLINDER_STUDIES),
         TierEntry((QUICK_BED,), ("lbm",), LBM_BED_RESOLUTIONS),
         TierEntry(paper_beds(), ("lbm",), LBM_BED_RESOLUTIONS),
+        # and on long beds of the same eight D/dp: what the seed's 2.2 d_p slice does to k
+        # (validation.study.instances.LONG_BED_LENGTH; the report's correlation table gives them a block)
+        TierEntry(long_beds(), ("lbm",), LBM_LONG_BED_RESOLUTIONS),
     ]
 
 
