@@ -212,8 +212,9 @@ RUNNERS: dict[type, Runner] = {
         "docs/2026-12-17-lbm.md: K -0.80 % at 16 voxels per diameter, c = pi/48, Bouzidi walls, the mean over "
         "4 lattice positions")),
     CylinderArray: Runner(_cylinder_array, Resolution(
-        "voxels_per_diameter", itself, 16.0, "0.5 % of Sangani & Acrivos' F/(mu U)",
-        "docs/2026-12-17-lbm.md: -0.42 % at 16 voxels per diameter, c = 0.2")),
+        "voxels_per_diameter", itself, 22.0, "0.5 % of Sangani & Acrivos' F/(mu U)",
+        "docs/2026-12-17-lbm.md, 'Lattice positions': -0.48 % at 22 voxels per diameter (-0.80 % at 16), "
+        "c = 0.2, the mean over 4 lattice positions")),
     PlanePoiseuille: Runner(_plane_poiseuille, Resolution(
         "voxels_across", itself, 16.0, "0.2 % of the flow rate",
         "docs/2026-12-17-lbm.md: second order, flow-rate error 1/(2 n^2) with half-way walls")),
