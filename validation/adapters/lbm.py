@@ -83,12 +83,14 @@ ARRAY_LATTICE_POSITIONS = 4
 
 
 def _array_record(result: Any, quantity: str) -> dict[str, Any]:
+    solver = _solver_record(result.lbm)  # of the last position: its steps, its lattice
+    del solver["wall_time_s"]  # the backend times the whole run, every position
     return {quantity: float(result.drag), f"{quantity}_standard_error": float(result.drag_standard_error),
             f"{quantity}_positions": [float(d) for d in result.drag_positions],
             "lattice_positions": len(result.drag_positions), "permeability": float(result.permeability),
             # the lattice's own d / dx (a whole number of cells per side): the record's
             # voxels_per_diameter is the resolution asked for (validation.resolution)
-            "lattice_voxels_per_diameter": float(result.voxels_per_diameter), **_solver_record(result.lbm)}
+            "lattice_voxels_per_diameter": float(result.voxels_per_diameter), **solver}
 
 
 def _sphere_array(case: SphereArray, resolution: float) -> dict[str, Any]:
