@@ -250,7 +250,7 @@ RUNNERS: dict[type, Runner] = {
         Resolution("d_p_over_h", lambda case: 1.0 / (case.diameter_ratio * _h_over_spacing(case)),
                    15.38, "5 % of the FEM permeability on the same packing, whose 1 % shrunk spheres raise "
                    "it ~11 %; 16-35 % above the LBM's (spheres whole) at D/dp 5.2-15.1, inside the sweep's own "
-                   "fine-grid GCI of 24-35 %",
+                   "fine-grid GCI of 24-40 %",
                    "the bed resolution study (validation.study.instances.BED_STUDY, claim sph-bed-k-vs-fem): "
                    "within 5 % of the FEM from 80 across D at D/dp = 5.2, d_p = 15.4 h "
                    "(docs/2026-12-13-sph-bed-runs.md, 'Resolution'); against the LBM: claim "
