@@ -253,6 +253,7 @@ BED_PROFILE_TITLE = "Packed-bed porosity and axial velocity against wall distanc
 BED_TABLE_TITLE = "Packed beds: relative difference of each correlation from each backend's permeability"
 BED_RANKING_TITLE = "Packed beds: the correlations closest to each backend's permeability"
 BED_STUDY_TITLE = "Packed-bed resolution study: SPH against FEM on one packing"
+BED_SWEEP_TITLE = "Packed beds: the SPH sweep's three finest levels against the LBM on the same packings"
 CAPTIONS.update({
     BED_PERMEABILITY_TITLE: (
         "SPH permeability k = mu U / (dP/L) of the steady run (validation.adapters.sph_bed; fixed particles and no "
@@ -293,6 +294,12 @@ CAPTIONS.update({
         "apart, since it has no wall term) and Ergun's. The seed found Reichelt closest to its SPH (median "
         "26 %); the last column says whether each backend's permeabilities agree on that. Only the rows with "
         "resolved beds say what the correlations are worth; the others measure the backend's own error too."),
+    BED_SWEEP_TITLE: (
+        "Per seed bed, the three finest SPH runs (the paper tier's resolved sweep: d_p >= 15.38 h and two "
+        "coarser levels at ratio 1.5), Celik et al.'s (2008) study of them, and the LBM's finest run on the "
+        "same packing (spheres whole). The finest SPH runs are what the claim sph-beds-resolved-k-vs-lbm "
+        "judges; the Richardson values are where the SPH's own levels say it converges, to be read with "
+        "their GCI. Rows appear only for beds with three SPH runs or more."),
     BED_STUDY_TITLE: (
         "D/dp = 5.2, 3.25 d_p long (validation.study.instances.BED_STUDY): the same 75 spheres at every SPH "
         "resolution and in the FEM mesh (spheres shrunk by 1 %). The Richardson value and its GCI are from "
@@ -338,6 +345,13 @@ def collect_report(table: pd.DataFrame, tier: str) -> Report:
             ranking = figures.bed_correlation_ranking(bed_table)
             if ranking is not None:
                 tables.append((BED_RANKING_TITLE, ranking))
+    try:
+        sweep = figures.bed_sweep_convergence(table)
+    except Exception as error:  # reported, like a broken figure
+        notes.append(f"table '{BED_SWEEP_TITLE}' failed: {type(error).__name__}: {error}")
+    else:
+        if sweep is not None:
+            tables.append((BED_SWEEP_TITLE, sweep))
     for title, make in candidates:
         try:
             fig = make()

@@ -38,6 +38,7 @@ __all__ = [
     "bed_permeability_figure",
     "bed_profile_figure",
     "bed_correlation_ranking",
+    "bed_sweep_convergence",
     "bed_resolution_figure",
     "bed_study_convergence",
     "bed_study_runs",
@@ -511,6 +512,56 @@ def bed_correlation_ranking(differences: pd.DataFrame) -> pd.DataFrame | None:
             "Ergun median [%]": float(ergun.iloc[0]) if not ergun.empty else float("nan"),
             "closest is the seed's": "yes" if ranked.iloc[0]["correlation"] == seed_best else "no",
         })
+    return pd.DataFrame(records) if records else None
+
+
+def bed_sweep_convergence(table: pd.DataFrame) -> pd.DataFrame | None:
+    """The SPH sweep's three finest levels per seed bed, against the LBM's finest on the same packing.
+
+    One row per seed bed (validation.study.instances.paper_beds) with three or more SPH
+    runs: their resolutions and k, Celik et al.'s study of the three finest
+    (:func:`validation.convergence.convergence_study`: convergence type, observed order,
+    Richardson value, fine-grid GCI) and, where the LBM ran the bed, its finest k with the
+    ratios of the finest SPH run and of the Richardson value to it.  None without such beds.
+
+    >>> from validation.study.instances import paper_beds
+    >>> rows = [{"case": "packed-bed", "backend": "sph", "resolution": n, "status": "ok",
+    ...          "permeability": 1e-12 * (1 + 400 / n**2),
+    ...          **{f"param_{k}": v for k, v in paper_beds()[0].parameters().items()}} for n in (40, 60, 90)]
+    >>> row = bed_sweep_convergence(pd.DataFrame(rows)).iloc[0]
+    >>> row["convergence"], round(float(row["order"]), 6), round(float(row["Richardson [m^2]"]) * 1e12, 9)
+    ('monotonic', 2.0, 1.0)
+    """
+    from validation.claims import select_runs
+    from validation.convergence import convergence_study, spacing_from_counts
+    from validation.study.instances import paper_beds
+
+    records = []
+    for bed in paper_beds():
+        runs = _ok(select_runs(table, bed, "sph"))
+        if "permeability" not in runs:
+            continue
+        runs = runs[runs["permeability"].notna()].tail(3)
+        if len(runs) < 3:
+            continue
+        n = runs["resolution"].to_numpy(float)
+        k = runs["permeability"].to_numpy(float)
+        record = {"D/dp": bed.diameter_ratio, "SPH across": " / ".join(f"{v:g}" for v in n),
+                  "k_SPH finest [m^2]": k[-1]}
+        try:
+            study = convergence_study(spacing_from_counts(n, 1), k)
+        except ValueError as error:
+            record.update({"convergence": f"no study: {error}", "order": float("nan"),
+                           "Richardson [m^2]": float("nan"), "GCI fine [%]": float("nan")})
+        else:
+            record.update({"convergence": study.convergence_type, "order": study.observed_order,
+                           "Richardson [m^2]": study.extrapolated, "GCI fine [%]": 100.0 * study.gci_fine})
+        lbm = _ok(select_runs(table, bed, "lbm"))
+        k_lbm = (float(lbm["permeability"].dropna().iloc[-1]) if "permeability" in lbm and lbm["permeability"].notna().any()
+                 else float("nan"))
+        record.update({"k_LBM finest [m^2]": k_lbm, "SPH finest / LBM": k[-1] / k_lbm,
+                       "Richardson / LBM": record["Richardson [m^2]"] / k_lbm})
+        records.append(record)
     return pd.DataFrame(records) if records else None
 
 

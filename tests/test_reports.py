@@ -314,6 +314,23 @@ def test_correlation_table_gives_long_beds_a_block_of_their_own():
     assert set(figures.bed_correlation_table(table.iloc[[0]])["against"]) == {"lbm"}
 
 
+
+def test_the_sph_sweep_table_sets_each_bed_s_richardson_value_beside_the_lbm():
+    from validation.study.instances import paper_beds
+
+    bed = paper_beds()[1]
+    k0 = 1.5e-12  # an exact second-order SPH sequence towards k0, the LBM 3 % above it
+    rows = [_row(bed, "sph", n, permeability=k0 * (1 + 500.0 / n**2)) for n in (32, 40, 60, 90)]
+    rows += [_row(bed, "lbm", 16, permeability=1.03 * k0), _row(paper_beds()[2], "sph", 46, permeability=3e-12)]
+    report = build.collect_report(pd.DataFrame(rows), "paper")
+    sweep = dict(report.tables)[build.BED_SWEEP_TITLE]
+    assert len(sweep) == 1  # the bed with one SPH run has no study
+    row = sweep.iloc[0]
+    assert row["SPH across"] == "40 / 60 / 90"  # the three finest
+    assert row["Richardson / LBM"] == pytest.approx(1 / 1.03, rel=1e-9)
+    assert row["SPH finest / LBM"] == pytest.approx((1 + 500.0 / 90**2) / 1.03, rel=1e-12)
+
+
 def test_bed_resolution_study_is_drawn_and_tabulated_against_the_fem_on_its_packing():
     from validation.study.instances import BED_STUDY, QUICK_BED
 
