@@ -284,11 +284,11 @@ def test_pool_workers_die_when_the_parent_is_killed(tmp_path):
     try:
         workers = [psutil.Process(int(p)) for p in parent.stdout.readline().split()]
         assert len(workers) == 2
-        resource_tracker = [c for c in psutil.Process(parent.pid).children()
-                            if c.pid not in {w.pid for w in workers}]
+        # the campaign's other child processes (besides its two workers) must end with it too
+        helpers = [c for c in psutil.Process(parent.pid).children() if c.pid not in {w.pid for w in workers}]
         os.kill(parent.pid, signal.SIGKILL)
         parent.wait(10)
-        _, alive = psutil.wait_procs(workers + resource_tracker, timeout=10)
+        _, alive = psutil.wait_procs(workers + helpers, timeout=10)
         assert not alive, f"still running after the parent was killed: {alive}"
     finally:
         if parent.poll() is None:

@@ -460,9 +460,10 @@ def _die_with_parent(parent: int) -> None:
     """Worker initializer: end this worker once the process ``parent`` that started it is gone.
 
     A campaign killed with SIGKILL cannot shut its pool down: its workers (each with the
-    solvers loaded) and, through their pipes, multiprocessing's resource tracker
-    would run on. A daemon thread looks at the parent pid every PARENT_POLL_S seconds
-    and exits the process when it has changed (the orphan was re-parented). Not Linux's
+    solvers loaded) and the pool's other child process, kept alive through their pipes,
+    would run on (tests/test_bad_input.py kills a campaign and waits for all of them). A
+    daemon thread looks at the parent pid every PARENT_POLL_S seconds and exits the process
+    when it has changed (the orphan was re-parented). Not Linux's
     PR_SET_PDEATHSIG: it fires when the parent *thread* that started the worker ends,
     which for a pool created in a short-lived thread is long before the campaign ends.
     A worker inside a compiled loop that holds the GIL notices when the loop returns.
