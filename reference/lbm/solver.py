@@ -562,7 +562,7 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         u_next, rho_next = fields()
         q_now, q_next = float(u_now[..., flow_axis][fluid].sum()), float(u_next[..., flow_axis][fluid].sum())
         alternation = 2.0 * (q_next - q_now) / (q_next + q_now) if q_next + q_now else 0.0
-        return 0.5 * (u_now + u_next), 0.5 * (rho_now + rho_next), elapsed, alternation
+        return 0.5 * (u_now + u_next), 0.5 * (rho_now + rho_next), elapsed, 0.5 * (q_now + q_next), alternation
 
     monitor = SteadyStateMonitor(tolerance=tolerance, interval=max(2, check_interval))
     steps = 0
@@ -575,9 +575,8 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
             step.run(interval - 1)
             loop_time += time.perf_counter() - t0
             steps += interval
-            u, rho, elapsed, alternation = two_step_fields()
+            u, rho, elapsed, flow, alternation = two_step_fields()
             loop_time += elapsed
-            flow = float(u[..., flow_axis][fluid].sum())
             if not math.isfinite(flow):
                 raise LBMUnstable(f"non-finite velocity after {steps} steps")
             speed_max = float(np.sqrt((u[fluid]**2).sum(axis=1)).max())

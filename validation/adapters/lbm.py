@@ -68,7 +68,7 @@ def _solver_record(result: Any) -> dict[str, Any]:
             "lattice_reynolds_number": float(result.reynolds_number), "mass_drift": float(result.mass_drift),
             "steady_change": float(result.steady_change), "lbm_wall": str(result.wall),
             "lbm_omega_even": float(result.omega_even), "lbm_step_alternation": float(result.step_alternation),
-            "n_cells": int(math.prod(result.shape)), "wall_time_s": float(result.wall_time_s)}
+            "n_cells": int(math.prod(result.shape))}
 
 
 #: Places of the solid on the lattice an array's drag is averaged over
@@ -84,7 +84,6 @@ ARRAY_LATTICE_POSITIONS = 4
 
 def _array_record(result: Any, quantity: str) -> dict[str, Any]:
     solver = _solver_record(result.lbm)  # of the last position: its steps, its lattice
-    del solver["wall_time_s"]  # the backend times the whole run, every position
     return {quantity: float(result.drag), f"{quantity}_standard_error": float(result.drag_standard_error),
             f"{quantity}_positions": [float(d) for d in result.drag_positions],
             "lattice_positions": len(result.drag_positions), "permeability": float(result.permeability),
@@ -310,5 +309,6 @@ class LBMBackend:
         self.check(case, resolution)
         start = time.perf_counter()
         record = RUNNERS[type(case)].run(case, resolution)
-        record.setdefault("wall_time_s", time.perf_counter() - start)
+        # the whole run (geometry, every lattice position of an array), not one solve
+        record["wall_time_s"] = time.perf_counter() - start
         return {**record, **self.accuracy(case, resolution)}
