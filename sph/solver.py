@@ -127,6 +127,9 @@ class Result:
     density: float
     viscosity: float
     cell_volume: float
+    #: With :func:`sph.steady.steady_state`: |v_{n+1} - v_n| / |v_1 - v_0| of one step from
+    #: the solution (v_1 - v_0: the first step from rest); None for a time-stepped run.
+    fixed_point_residual: float | None = None
 
     @property
     def mean_pressure_gradient(self) -> np.ndarray:
@@ -441,6 +444,39 @@ class Simulation:
         self._previous_ppe = self._last_ppe
         self._last_ppe = sol
 
+    def step_from(self, velocities: np.ndarray, body_acceleration: np.ndarray | None = None,
+                  keep: bool = False) -> tuple[State, PressureSolve]:
+        """One fixed-particle step from ``velocities`` (n_fluid, dim) [m/s] at the present
+        positions, with ``body_acceleration`` [m/s^2] (default the run's) and a zero pressure
+        guess. Returns the new state and its pressure solve. The simulation's state, body
+        force and pressure history are left as they were unless ``keep``.
+
+        With fixed particles and the zero-mean gauge this step is affine in ``velocities``:
+        the map whose fixed point :func:`sph.steady.steady_state` solves.
+        """
+        if not self.params.fixed_particles:
+            raise ValueError("step_from needs SPHParameters.fixed_particles=True (a step then leaves "
+                             "the particles where they are)")
+        v = np.asarray(velocities, dtype=float)
+        if v.shape != self.state.velocities.shape:
+            raise ValueError(f"velocities must have shape {self.state.velocities.shape}, got {v.shape}")
+        saved = (self.state, self.g, self._last_ppe, self._previous_ppe)
+        s = self.state
+        try:
+            if body_acceleration is not None:
+                self.g = np.asarray(body_acceleration, dtype=float)
+            # step >= 1: held particles were checked against the solids at the first step
+            self.state = State(s.time, max(s.step, 1), s.positions, v, np.zeros(self.n_fluid), s.density)
+            self._last_ppe = self._previous_ppe = None
+            self.step()
+            new, solve = self.state, self._last_ppe
+        finally:
+            self.state, self.g, self._last_ppe, self._previous_ppe = saved
+        if keep:
+            self.state = State(new.time, s.step + 1, new.positions, new.velocities, new.pressure, new.density)
+            self._last_ppe, self._previous_ppe = solve, None
+        return new, solve
+
     def _pressure_guess(self, s: State) -> np.ndarray:
         """Starting guess of the PPE: the raw solutions of the last two steps extrapolated
         linearly in time (the previous one alone on the first steps, or where the particle
@@ -654,6 +690,14 @@ class Simulation:
         h.body_acceleration.append(self.g.copy())
 
     # -- driver -----------------------------------------------------------------------
+    def prepare(self) -> None:
+        """Relax the initial lattice around the solids (once, before the first step) where
+        ``SPHParameters.relax_initial_lattice`` asks for it; :meth:`run` and
+        :func:`sph.steady.steady_state` call it, so a caller rarely needs to."""
+        if (self.state.step == 0 and self.params.relax_initial_lattice and self.kind.size
+                and self.relaxation is None):
+            self.relaxation = self.relax_particles()
+
     def run(self, end_time: float | None = None, max_steps: int | None = None,
             steady_tolerance: float | None = None, steady_window: float | None = None,
             record_every: int = 1, progress: bool = True,
@@ -679,9 +723,7 @@ class Simulation:
             n_steps = int(math.ceil((end_time - self.state.time) / self.dt - 1e-9))
         if max_steps is not None:
             n_steps = min(n_steps, max_steps)
-        if (self.state.step == 0 and self.params.relax_initial_lattice and self.kind.size
-                and self.relaxation is None):
-            self.relaxation = self.relax_particles()
+        self.prepare()
         bar = None
         if progress:
             from tqdm.auto import tqdm

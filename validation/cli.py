@@ -48,7 +48,7 @@ def _parser() -> argparse.ArgumentParser:
 
     run = commands.add_parser("run", help="run one case with one backend")
     run.add_argument("case", help="case name, see `list`")
-    run.add_argument("--backend", required=True, help="sph or fem")
+    run.add_argument("--backend", required=True, help="sph, fem or lbm (see `list` for which runs each case)")
     run.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
                      help="set a case parameter (SI units); repeatable")
     run.add_argument("--resolution", default=None,

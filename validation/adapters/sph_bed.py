@@ -73,6 +73,15 @@ MIN_WINDOW_STEPS = 25
 #: Cap on the simulated time of one run, in windows.
 MAX_WINDOWS = 40
 
+#: How a bed run reaches its steady state. "gmres": :func:`sph.steady.steady_state`, the
+#: fixed point of the fixed-particle step solved by GMRES (each product one step); it is
+#: the same discrete steady state, and on the study bed at 40 / 64 across it took 12 / ...
+#: steps against 85 / ... time steps (docs/2026-12-17-sph-bed-sweep.md, "Steady state by
+#: GMRES"). "time-stepping": :meth:`sph.solver.Simulation.run` until U changes by less than
+#: STEADY_TOLERANCE per window.
+STEADY_SOLVERS = ("gmres", "time-stepping")
+STEADY_SOLVER = "gmres"
+
 #: Below this many particles across D a bed run is a smoke-level run of the pipeline (the
 #: kernel support 3 h spans more than a particle diameter): its steps are capped (first
 #: run from rest, then the re-aimed ones from the scaled previous state); the record
@@ -139,18 +148,26 @@ def target_fractions(body_forces: int) -> np.ndarray:
 
 def steady_run(geometry: BedGeometry, case: PackedBed, body_acceleration: float, min_window: float,
                velocity_scale: float, initial_state=None, max_windows: int = MAX_WINDOWS,
-               max_steps: int | None = None):
+               max_steps: int | None = None, solver: str = STEADY_SOLVER):
     """One SPH run of the bed at ``body_acceleration`` [m/s^2] along z to steady state.
 
-    The lattice is ``geometry.lattice``. Steady-state window (``sph.Simulation.run``):
-    max(``min_window`` [s], MIN_WINDOW_STEPS time steps); the run stops when steady
-    (STEADY_TOLERANCE) or after ``max_windows`` windows (or ``max_steps``).
-    ``initial_state``: a :class:`sph.solver.State` to start from (positions, velocities,
+    The lattice is ``geometry.lattice``. ``solver`` (STEADY_SOLVERS): "gmres" solves for
+    the steady state from rest (``sph.steady.steady_state``, at most ``max_steps``
+    products, default its own cap); "time-stepping" steps with the steady-state window
+    max(``min_window`` [s], MIN_WINDOW_STEPS time steps) and stops when steady
+    (STEADY_TOLERANCE) or after ``max_windows`` windows (or ``max_steps``), from
+    ``initial_state`` if given: a :class:`sph.solver.State` (positions, velocities,
     pressure, density; its particle count must match), e.g. the previous run's steady
     state scaled by the force ratio. Returns (simulation, result).
     """
     import sph.setups
     from sph.solver import State
+    from sph.steady import DEFAULT_MAX_PRODUCTS, steady_state
+
+    if solver not in STEADY_SOLVERS:
+        raise ValueError(f"solver must be one of {STEADY_SOLVERS}, got {solver!r}")
+    if solver == "gmres" and initial_state is not None:
+        raise ValueError("the GMRES solve starts from rest; initial_state is for solver='time-stepping'")
 
     across = geometry.lattice.particles_across(geometry.tube_diameter)
     sim = sph.setups.tube_segment(across, geometry.tube_diameter, geometry.length, spheres=geometry.spheres,
@@ -164,8 +181,13 @@ def steady_run(geometry: BedGeometry, case: PackedBed, body_acceleration: float,
                           initial_state.pressure.copy(), initial_state.density.copy())
     window = max(min_window, MIN_WINDOW_STEPS * sim.dt)
     try:
-        result = sim.run(end_time=max_windows * window, max_steps=max_steps, steady_tolerance=STEADY_TOLERANCE,
-                         steady_window=window, record_every=5, progress=show_progress())
+        if solver == "gmres":
+            result = steady_state(sim, max_products=DEFAULT_MAX_PRODUCTS if max_steps is None else max_steps,
+                                  progress=show_progress())
+        else:
+            result = sim.run(end_time=max_windows * window, max_steps=max_steps,
+                             steady_tolerance=STEADY_TOLERANCE, steady_window=window, record_every=5,
+                             progress=show_progress())
     except Exception as error:  # SimulationDiverged or the neighbour search refusing a blown-up skin
         raise RuntimeError(
             f"bed D/dp = {case.diameter_ratio:g}, {across:.4g} across, g = {body_acceleration:.4g} m/s^2: the SPH "
@@ -173,7 +195,8 @@ def steady_run(geometry: BedGeometry, case: PackedBed, body_acceleration: float,
     return sim, result
 
 
-def run_packed_bed(case: PackedBed, resolution: float, max_steps_per_velocity: int | None = None) -> dict[str, Any]:
+def run_packed_bed(case: PackedBed, resolution: float, max_steps_per_velocity: int | None = None,
+                   solver: str = STEADY_SOLVER) -> dict[str, Any]:
     """SPH through the bed at ``case.body_forces`` body forces: permeability, radial profiles.
 
     ``resolution``: SPH particles across the tube diameter D asked for; the lattice is
@@ -186,16 +209,17 @@ def run_packed_bed(case: PackedBed, resolution: float, max_steps_per_velocity: i
        (``BED_SPH_PARAMETERS``) the discrete problem is linear in the force, so k_1 is
        the bed's permeability and one run is enough (``body_forces`` = 1).
     3. With ``body_forces`` = N > 1, N - 1 more runs at rho g_i = mu U_i / k_1 aimed at
-       U_i = i / (N - 1) U (:func:`target_fractions`), in increasing order, each from the
-       previous state with velocities and pressure scaled by the force ratio; k is then
+       U_i = i / (N - 1) U (:func:`target_fractions`), in increasing order, each from rest
+       (GMRES) or from the previous state with velocities and pressure scaled by the
+       force ratio (time stepping); k is then
        the slope of the Darcy fit dP/L = (mu / k) U through the origin over all N runs
        (:func:`validation.beds.darcy.darcy_fit`, seed Fig. 5), and
        ``force_dependence`` = max_i |k_i / k - 1| says how far from linear the scheme is:
        it can fail where something in it is not linear in the force (the wall
        repulsion, a clipped pressure) or a run was not steady; ``force_ratio`` is k of
        the last run over k of the first.
-    Steady window: max(2 k_est / nu, MIN_WINDOW_STEPS time steps); step caps below
-    COARSE_RESOLUTION: COARSE_STEP_CAPS.
+    Steady window (time stepping): max(2 k_est / nu, MIN_WINDOW_STEPS time steps); step
+    (or GMRES product) caps below COARSE_RESOLUTION: COARSE_STEP_CAPS.
     4. Radial profiles: porosity of the packing (exact, ``radial_porosity_profile``), SPH
        fluid fraction sum(m/rho)/V_annulus and the local superficial axial velocity over U
        (:func:`radial_bins`, bin = one particle spacing) at the last run.
@@ -206,7 +230,10 @@ def run_packed_bed(case: PackedBed, resolution: float, max_steps_per_velocity: i
     ``darcy_pressure_gradient``, ``steps_per_velocity``, ``steady_per_velocity``),
     ``all_steady``, with N > 1 darcy_r2, force_dependence and force_ratio, the profiles (distances in
     particle diameters), wall_time_s, iterations. ``max_steps_per_velocity`` caps the
-    steps of each run (tests).
+    steps of each run (tests). ``solver``: how each run reaches its steady state
+    (STEADY_SOLVERS; with "gmres" every force is solved from rest and the record's
+    ``fixed_point_residual_per_velocity`` gives each solve's recomputed residual, None
+    for time-stepped runs).
     """
     start = time.perf_counter()
     geometry = sph_bed_geometry(case, resolution)
@@ -228,26 +255,33 @@ def run_packed_bed(case: PackedBed, resolution: float, max_steps_per_velocity: i
                                                lattice.box_side))
 
     g = float(body_accelerations(case, k_est, [CALIBRATION_FRACTION])[0])
-    sim, result = steady_run(geometry, case, g, min_window, velocity_scale, None, max_steps=first_cap)
+    sim, result = steady_run(geometry, case, g, min_window, velocity_scale, None, max_steps=first_cap,
+                             solver=solver)
     first_velocity = superficial(result)
     if not first_velocity > 0:
         raise RuntimeError(f"the first run gave a superficial velocity {first_velocity:g} m/s <= 0")
     k_first = case.viscosity * first_velocity / (case.density * g)
     velocities, gradients = [first_velocity], [case.density * g]
     steps, steady = [int(result.steps)], [bool(result.steady)]
+    residuals = [result.fixed_point_residual]
     state, previous_g = result.state, g
     for fraction in target_fractions(case.body_forces):
         g = float(case.viscosity * fraction * case.superficial_velocity / (k_first * case.density))
-        ratio = g / previous_g
-        state = state.copy()
-        state.velocities *= ratio
-        state.pressure *= ratio
-        sim, result = steady_run(geometry, case, g, min_window, velocity_scale, state, max_steps=next_cap)
+        if solver == "gmres":  # from rest: each force solved on its own
+            state = None
+        else:
+            ratio = g / previous_g
+            state = state.copy()
+            state.velocities *= ratio
+            state.pressure *= ratio
+        sim, result = steady_run(geometry, case, g, min_window, velocity_scale, state, max_steps=next_cap,
+                                 solver=solver)
         state, previous_g = result.state, g
         velocities.append(superficial(result))
         gradients.append(case.density * g)
         steps.append(int(result.steps))
         steady.append(bool(result.steady))
+        residuals.append(result.fixed_point_residual)
     save_fields(result, "sph-packed-bed")  # the last run's particles
 
     record: dict[str, Any] = {}
@@ -290,6 +324,8 @@ def run_packed_bed(case: PackedBed, resolution: float, max_steps_per_velocity: i
         "steps_per_velocity": steps,
         "steady_per_velocity": steady,
         "all_steady": bool(all(steady)),
+        "steady_solver": solver,
+        "fixed_point_residual_per_velocity": residuals,
         "steady_window_s": float(max(min_window, MIN_WINDOW_STEPS * result.time_step)),
         "profile_porosity_wall_distance_dp": (wall_eps / dp).tolist(),
         "profile_porosity": eps_profile.tolist(),
