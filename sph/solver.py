@@ -35,6 +35,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import operators as ops
+from .arrays import max_displacement, max_row_norm, wrap_periodic
 from .geometry import BALL, Ball, Domain, Tube, keep_off_solids, signed_distances
 from .kernels import SUPPORT_RADIUS, kernel_code
 from .neighbours import neighbour_lists
@@ -321,11 +322,8 @@ class Simulation:
             return True
         limit = 0.5 * self.skin
         for x in positions:
-            d = x - self._list_positions
-            for a in range(self.dim):
-                if self.periodic[a]:
-                    d[:, a] -= self.length[a] * np.round(d[:, a] / self.length[a])
-            if np.sqrt(np.max(np.sum(d * d, axis=1))) * self.walls.skin_factor > limit:
+            moved = max_displacement(x, self._list_positions, self.length, self.periodic)
+            if moved * self.walls.skin_factor > limit:
                 return True
         return False
 
@@ -334,7 +332,7 @@ class Simulation:
         # mirrors behind a concave wall move faster than their parents), else the list
         # would be rebuilt every step; creeping flows keep the base skin and rebuild rarely.
         if v is not None and v.size:
-            step_motion = float(np.sqrt(np.max(np.sum(v * v, axis=1)))) * self.dt
+            step_motion = max_row_norm(v) * self.dt
             self.skin = max(self.base_skin,
                             SKIN_STEPS * self.walls.skin_factor * step_motion)
         self.walls.rebuild(x, self.support + self.skin, self.skin)
@@ -379,10 +377,7 @@ class Simulation:
         return self.walls.repulsion(x, self.pairs, self.repulsion)
 
     def _wrap(self, x: np.ndarray) -> np.ndarray:
-        for a in range(self.dim):
-            if self.periodic[a]:
-                x[:, a] = self.lower[a] + np.mod(x[:, a] - self.lower[a], self.length[a])
-        return x
+        return wrap_periodic(x, self.lower, self.length, self.periodic)
 
     def step(self) -> None:
         """Advance one time step; raises :class:`SimulationDiverged` on failure."""
@@ -509,7 +504,7 @@ class Simulation:
         return v + delta * direction
 
     def _rhs_scale(self, v_star: np.ndarray) -> float:
-        speed = float(np.sqrt(np.max(np.sum(v_star * v_star, axis=1))))
+        speed = max_row_norm(v_star)
         return math.sqrt(self.n_fluid) * speed / (self.h * self.dt)
 
     def _shift(self, x: np.ndarray, v: np.ndarray, rho: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -521,7 +516,7 @@ class Simulation:
             self._rebuild(x, v)
         x_all = self.walls.extend_positions(x)
         mass_all = self._masses()
-        vmax = float(np.sqrt(np.max(np.sum(v * v, axis=1))))
+        vmax = max_row_norm(v)
         diffusivity = self.params.shifting_coefficient * self.h * vmax * self.dt
         x_new, v_new = shift_positions(self.n_fluid, x_all, self.walls.extend_velocity(v), mass_all,
                                        self.walls.extend_scalar(rho), *self.pairs, self.length,
@@ -546,7 +541,7 @@ class Simulation:
 
     def _check_speed(self, v: np.ndarray, s: State, where: str) -> None:
         """A particle crossing half a smoothing length in one step: the run has blown up."""
-        speed = float(np.sqrt(np.max(np.sum(v * v, axis=1))))
+        speed = max_row_norm(v)
         if speed * self.dt > 0.5 * self.h:
             raise SimulationDiverged(
                 s.step + 1, f"a particle moves {speed * self.dt / self.h:.2f} h in one step "

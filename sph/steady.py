@@ -77,10 +77,10 @@ def steady_state(sim: Simulation, rtol: float = DEFAULT_RTOL, restart: int = DEF
     physical time: a steady state has none.
 
     >>> import sph.setups
-    >>> sim = sph.setups.plane_poiseuille(12, fixed_particles=True)
+    >>> sim = sph.setups.plane_channel(12, fixed_particles=True, wall_model="dummy")
     >>> result = steady_state(sim, progress=False)
-    >>> result.steady, result.fixed_point_residual < 1e-4
-    (True, True)
+    >>> result.steady, result.fixed_point_residual < 1e-4, result.steps < 20
+    (True, True, True)
     """
     _check_linear(sim)
     if not 0 < rtol < 1:

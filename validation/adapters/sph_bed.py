@@ -75,9 +75,9 @@ MAX_WINDOWS = 40
 
 #: How a bed run reaches its steady state. "gmres": :func:`sph.steady.steady_state`, the
 #: fixed point of the fixed-particle step solved by GMRES (each product one step); it is
-#: the same discrete steady state, and on the study bed at 40 / 64 across it took 12 / ...
-#: steps against 85 / ... time steps (docs/2026-12-17-sph-bed-sweep.md, "Steady state by
-#: GMRES"). "time-stepping": :meth:`sph.solver.Simulation.run` until U changes by less than
+#: the same discrete steady state (k within 3e-5 of the time-stepped one), and on the study
+#: bed at 40 / 64 across it took 12 / 19 products against 85 / 120 time steps, 2.6 / 1.9 x
+#: less wall time (docs/2026-12-17-sph-bed-sweep.md, "Steady state by GMRES"). "time-stepping": :meth:`sph.solver.Simulation.run` until U changes by less than
 #: STEADY_TOLERANCE per window.
 STEADY_SOLVERS = ("gmres", "time-stepping")
 STEADY_SOLVER = "gmres"
