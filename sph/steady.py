@@ -35,7 +35,6 @@ whether it is below ``rtol``.
 
 from __future__ import annotations
 
-import math
 import time
 
 import numpy as np
@@ -69,7 +68,8 @@ def steady_state(sim: Simulation, rtol: float = DEFAULT_RTOL, restart: int = DEF
     """Solve for the steady state of the fixed-particle run ``sim`` by GMRES; leave it in ``sim``.
 
     ``rtol`` in (0, 1): the stopping test of the module docstring. ``restart`` >= 1:
-    Krylov vectors kept. ``max_products`` >= 1: steps allowed to GMRES. Returns a
+    Krylov vectors kept. ``max_products`` >= 2: steps allowed to GMRES (a restart cycle
+    takes ``restart`` + 1: its last recomputes the true residual). Returns a
     :class:`sph.solver.Result` whose ``state`` is one step past the GMRES solution (its
     pressure is that step's), ``steps`` counts every step taken (the first from rest, the
     products, the check), ``mean_ppe_iterations`` is over those steps and
@@ -85,8 +85,8 @@ def steady_state(sim: Simulation, rtol: float = DEFAULT_RTOL, restart: int = DEF
     _check_linear(sim)
     if not 0 < rtol < 1:
         raise ValueError(f"rtol must lie in (0, 1), got {rtol}")
-    if restart < 1 or max_products < 1:
-        raise ValueError(f"restart and max_products must be >= 1, got {restart} and {max_products}")
+    if restart < 1 or max_products < 2:
+        raise ValueError(f"restart must be >= 1 and max_products >= 2, got {restart} and {max_products}")
     sim.prepare()
     if not sim.history.time:
         sim._record()
@@ -127,9 +127,12 @@ def steady_state(sim: Simulation, rtol: float = DEFAULT_RTOL, restart: int = DEF
             bar.set_postfix(residual=f"{residual:.2e}")
 
     operator = spla.LinearOperator((c.size, c.size), matvec=product, dtype=float)
+    # scipy's maxiter counts restart cycles, and each cycle ends with one product that
+    # recomputes the true residual: a cycle costs restart + 1 products
+    restart = min(restart, max_products - 1)
     try:
         x, _ = spla.gmres(operator, c, rtol=rtol, atol=0.0, restart=restart,
-                          maxiter=math.ceil(max_products / restart), callback=report,
+                          maxiter=max_products // (restart + 1), callback=report,
                           callback_type="pr_norm")
     finally:
         if bar is not None:

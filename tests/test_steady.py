@@ -31,7 +31,8 @@ def test_gmres_reaches_the_time_stepped_steady_state():
 def test_the_residual_is_recomputed_and_an_unconverged_solve_says_so():
     """fixed_point_residual comes from one more step, not from GMRES's estimate: two
     products cannot resolve the channel's profile, so the solve must report not steady."""
-    short = steady_state(_channel(), max_products=2, restart=2, progress=False)
+    short = steady_state(_channel(), max_products=3, progress=False)
+    assert short.steps == 5  # the first step, two products and the residual's, the check
     assert not short.steady
     assert short.fixed_point_residual > 1e-4
     full = steady_state(_channel(), progress=False)
@@ -66,4 +67,4 @@ def test_steady_state_refuses_a_run_that_is_not_linear():
     with pytest.raises(ValueError, match="rtol"):
         steady_state(_channel(), rtol=1.5, progress=False)
     with pytest.raises(ValueError, match="max_products"):
-        steady_state(_channel(), max_products=0, progress=False)
+        steady_state(_channel(), max_products=1, progress=False)

@@ -13,7 +13,8 @@ one plain function per step:
 
 * :func:`validation.beds.geometry.sph_bed_geometry` -- the case's packing on an SPH
   lattice fitted to its period;
-* :func:`steady_run` -- one SPH run at one body force to steady state;
+* :func:`steady_run` -- one SPH run at one body force to steady state (by GMRES,
+  :mod:`sph.steady`, or by time stepping: STEADY_SOLVER);
 * :func:`validation.beds.darcy.darcy_fit` -- dP/L = (mu / k) U through the origin, with
   R^2, where the case asks for more than one force;
 * :func:`radial_bins` -- a particle field averaged over coaxial annuli, against the
@@ -153,7 +154,7 @@ def steady_run(geometry: BedGeometry, case: PackedBed, body_acceleration: float,
 
     The lattice is ``geometry.lattice``. ``solver`` (STEADY_SOLVERS): "gmres" solves for
     the steady state from rest (``sph.steady.steady_state``, at most ``max_steps``
-    products, default its own cap); "time-stepping" steps with the steady-state window
+    steps in all (at least 4), default its own cap on products); "time-stepping" steps with the steady-state window
     max(``min_window`` [s], MIN_WINDOW_STEPS time steps) and stops when steady
     (STEADY_TOLERANCE) or after ``max_windows`` windows (or ``max_steps``), from
     ``initial_state`` if given: a :class:`sph.solver.State` (positions, velocities,
@@ -182,8 +183,9 @@ def steady_run(geometry: BedGeometry, case: PackedBed, body_acceleration: float,
     window = max(min_window, MIN_WINDOW_STEPS * sim.dt)
     try:
         if solver == "gmres":
-            result = steady_state(sim, max_products=DEFAULT_MAX_PRODUCTS if max_steps is None else max_steps,
-                                  progress=show_progress())
+            # max_steps counts every step: the first from rest and the final check too
+            products = DEFAULT_MAX_PRODUCTS if max_steps is None else max(max_steps - 2, 2)
+            result = steady_state(sim, max_products=products, progress=show_progress())
         else:
             result = sim.run(end_time=max_windows * window, max_steps=max_steps,
                              steady_tolerance=STEADY_TOLERANCE, steady_window=window, record_every=5,
