@@ -440,11 +440,12 @@ class Simulation:
         self._last_ppe = sol
 
     def step_from(self, velocities: np.ndarray, body_acceleration: np.ndarray | None = None,
-                  keep: bool = False) -> tuple[State, PressureSolve]:
+                  keep: bool = False, pressure_guess: np.ndarray | None = None) -> tuple[State, PressureSolve]:
         """One fixed-particle step from ``velocities`` (n_fluid, dim) [m/s] at the present
-        positions, with ``body_acceleration`` [m/s^2] (default the run's) and a zero pressure
-        guess. Returns the new state and its pressure solve. The simulation's state, body
-        force and pressure history are left as they were unless ``keep``.
+        positions, with ``body_acceleration`` [m/s^2] (default the run's) and the PPE started
+        from ``pressure_guess`` [Pa] (a raw solution, default zero). Returns the new state and
+        its pressure solve. The simulation's state, body force and pressure history are left
+        as they were unless ``keep``.
 
         With fixed particles and the zero-mean gauge this step is affine in ``velocities``:
         the map whose fixed point :func:`sph.steady.steady_state` solves.
@@ -461,7 +462,8 @@ class Simulation:
             if body_acceleration is not None:
                 self.g = np.asarray(body_acceleration, dtype=float)
             # step >= 1: held particles were checked against the solids at the first step
-            self.state = State(s.time, max(s.step, 1), s.positions, v, np.zeros(self.n_fluid), s.density)
+            guess = np.zeros(self.n_fluid) if pressure_guess is None else np.asarray(pressure_guess, dtype=float)
+            self.state = State(s.time, max(s.step, 1), s.positions, v, guess, s.density)
             self._last_ppe = self._previous_ppe = None
             self.step()
             new, solve = self.state, self._last_ppe

@@ -4,52 +4,57 @@ With fixed particles (``SPHParameters.fixed_particles``: no convective term, no 
 no repulsion) and the zero-mean pressure gauge, one step of the projection scheme is
 affine in the velocity of the step's start,
 
-    v_{n+1} = A v_n + c,
+    v_{n+1} = G(v_n) = A v_n + c,
 
-where c = v_1 is the first step from rest (the body force through the predictor and the
-projection) and A is the step of the unforced problem (viscous predictor, then the
-projection). Time stepping is the fixed-point iteration of this map, and its steady state
-is the solution of
+c being the first step from rest. Time stepping is the fixed-point iteration of G and
+needs as many steps as its slowest mode takes to decay. :func:`steady_state` accelerates
+the same iteration by Anderson mixing (Anderson 1965, J. ACM 12, 547; in the form of
+Walker & Ni 2011, SIAM J. Numer. Anal. 49, 1715): each new iterate is the combination of
+the last ``memory`` + 1 step outputs whose residuals f = G(v) - v combine to the smallest
+norm. For a linear map this is GMRES on (I - A) v = c in disguise (Walker & Ni, section
+4), so it needs about as few steps; unlike GMRES it needs no exact products, and that is
+what makes it cheap here:
 
-    (I - A) v = c,
+* The PPE of a step from the mixed iterate starts from the same combination of the
+  steps' pressures. The pressure is affine in the step's start, so that guess is off only
+  by the pressure of the mixed residual, which shrinks as the iteration converges.
+* A step's pressure need not be solved to the run's tolerance (1e-8 by default): the
+  steps use ``iteration_ppe_rtol`` (default 1e-6). The permeability does not notice (the
+  study bed at 64 across: 2.400683e-12 against 2.400678e-12 with every step at 1e-8),
+  while finishing at the run's tolerance, i.e. iterating on until a 1e-8 step's residual
+  passes too, doubled the steps (43 against 31 at 64 across) for the same k to 3e-6.
 
-which restarted GMRES (Saad & Schultz 1986, SIAM J. Sci. Stat. Comput. 7, 856;
-``scipy.sparse.linalg.gmres``) solves without forming A: each product is one step
-(:meth:`sph.solver.Simulation.step_from`). It is the same discrete steady state that time
-stepping approaches, so the permeability does not depend on the choice beyond the two
-stopping tests. Why it is faster: the steps needed grow with the slowest decay time of the
-map over dt (the Darcy relaxation k / nu of the mean flow, the viscous decay of the largest
-pore), while a Krylov method needs about the square root of that condition number. Each
-product's pressure solve starts from zero, not from the last two steps' extrapolation, and
-takes 4-6 times the iterations of a time step; the products are 6-7 times fewer (measured
-on the study bed: docs/2026-12-17-sph-bed-sweep.md, "Steady state by GMRES"). The
-products need the run's full PPE tolerance: with it loosened to 1e-6 GMRES stalls above
-1e-4, since the map it sees is then not linear to that accuracy.
+Measured on the study bed (D/dp = 5.2, 64 across, one thread, quiet): 120 time steps and
+201 s against 32 Anderson steps and ~45 s for the same permeability (to 3e-5); GMRES with
+exact products (scipy) took 21 steps of ~6 x the PPE iterations, 93 s; with its products
+loosened to 1e-6 it stalled (docs/2026-12-17-sph-bed-sweep.md, "Steady state by
+acceleration"). Written here rather than taken from ``scipy.optimize.anderson`` because the
+mixing weights must also mix the pressure guesses, which scipy's solver does not expose.
 
-Stopping test: GMRES stops when its residual, |c - (I - A) v| = |step(v) - v|, falls
-below ``rtol`` |c|, i.e. when one step from v changes it by less than ``rtol`` times the
-first step from rest. The result's ``fixed_point_residual`` is that ratio recomputed by
-one more step from the solution (not GMRES's own recurrence estimate); ``steady`` is
-whether it is below ``rtol``.
+Stopping test: |G(v) - v| < ``rtol`` |c|, one step changing the velocity by less than
+``rtol`` times the first step from rest. ``Result.fixed_point_residual`` is that ratio at
+the last step; ``steady`` is whether it is below ``rtol`` (False when ``max_steps`` ran
+out first).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import time
 
 import numpy as np
-import scipy.sparse.linalg as spla
 
 from .solver import Result, Simulation
 
-#: GMRES relative tolerance on |step(v) - v| / |first step from rest|. At 1e-4 the
-#: permeability of the study bed (40 across) agrees with the time-stepped steady state to
-#: 1.3e-6 and the velocity field to 9e-5 (docs/2026-12-17-sph-bed-sweep.md).
+#: Relative tolerance on |G(v) - v| / |first step from rest|. At 1e-4 the permeability of
+#: the study bed (40 / 64 across) agrees with time stepping's to 1e-5 / 3e-5.
 DEFAULT_RTOL = 1e-4
-#: Krylov vectors kept between restarts: memory restart x 8 B x (n_fluid x dim).
-DEFAULT_RESTART = 40
-#: Products (steps) after which the solve gives up and reports ``steady = False``.
-DEFAULT_MAX_PRODUCTS = 400
+#: Earlier steps mixed into each iterate (memory: 2 x dim + 1 vectors of n_fluid per step).
+DEFAULT_MEMORY = 20
+#: PPE tolerance of the steps before the last (the run's own ppe_rtol for the last one).
+ITERATION_PPE_RTOL = 1e-6
+#: Steps after which the solve gives up and reports ``steady = False``.
+DEFAULT_MAX_STEPS = 400
 
 
 def _check_linear(sim: Simulation) -> None:
@@ -63,83 +68,106 @@ def _check_linear(sim: Simulation) -> None:
         raise ValueError("steady_state drives at a fixed body force; target_superficial_velocity must be None")
 
 
-def steady_state(sim: Simulation, rtol: float = DEFAULT_RTOL, restart: int = DEFAULT_RESTART,
-                 max_products: int = DEFAULT_MAX_PRODUCTS, progress: bool = True) -> Result:
-    """Solve for the steady state of the fixed-particle run ``sim`` by GMRES; leave it in ``sim``.
+def _mixing(differences: np.ndarray, residual: np.ndarray) -> np.ndarray:
+    """gamma minimising |residual - differences gamma| (columns: residual differences).
 
-    ``rtol`` in (0, 1): the stopping test of the module docstring. ``restart`` >= 1:
-    Krylov vectors kept. ``max_products`` >= 2: steps allowed to GMRES (a restart cycle
-    takes ``restart`` + 1: its last recomputes the true residual). Returns a
-    :class:`sph.solver.Result` whose ``state`` is one step past the GMRES solution (its
-    pressure is that step's), ``steps`` counts every step taken (the first from rest, the
-    products, the check), ``mean_ppe_iterations`` is over those steps and
-    ``fixed_point_residual`` is the recomputed residual. The state's ``time`` is not a
+    Through the small Gram matrix, whose cost is one pass over the columns; its
+    pseudo-inverse drops the directions that lost their information (near-parallel
+    columns), which is what keeps the mixing stable.
+    """
+    gram = differences.T @ differences
+    return np.linalg.pinv(gram, rcond=1e-12, hermitian=True) @ (differences.T @ residual)
+
+
+def steady_state(sim: Simulation, rtol: float = DEFAULT_RTOL, memory: int = DEFAULT_MEMORY,
+                 max_steps: int = DEFAULT_MAX_STEPS, iteration_ppe_rtol: float | None = ITERATION_PPE_RTOL,
+                 progress: bool = True) -> Result:
+    """Solve for the steady state of the fixed-particle run ``sim``; leave it in ``sim``.
+
+    ``rtol`` in (0, 1): the stopping test of the module docstring. ``memory`` >= 0: the
+    earlier steps mixed in (0 is plain time stepping with the previous pressure as the
+    guess). ``max_steps`` >= 2: every step counted, the last included.
+    ``iteration_ppe_rtol``: the PPE tolerance of every step (None: the run's own
+    ``ppe_rtol``; never tighter than it).
+    Returns a :class:`sph.solver.Result` whose ``state`` is the last step's (velocity and
+    pressure), ``steps`` counts every step, ``mean_ppe_iterations`` is over them and
+    ``fixed_point_residual`` is the last step's residual. The state's ``time`` is not a
     physical time: a steady state has none.
 
     >>> import sph.setups
     >>> sim = sph.setups.plane_channel(12, fixed_particles=True, wall_model="dummy")
     >>> result = steady_state(sim, progress=False)
-    >>> result.steady, result.fixed_point_residual < 1e-4, result.steps < 20
+    >>> result.steady, result.fixed_point_residual < 1e-4, result.steps < 30
     (True, True, True)
     """
     _check_linear(sim)
     if not 0 < rtol < 1:
         raise ValueError(f"rtol must lie in (0, 1), got {rtol}")
-    if restart < 1 or max_products < 2:
-        raise ValueError(f"restart must be >= 1 and max_products >= 2, got {restart} and {max_products}")
+    if memory < 0 or max_steps < 2:
+        raise ValueError(f"memory must be >= 0 and max_steps >= 2, got {memory} and {max_steps}")
+    if iteration_ppe_rtol is not None and not 0 < iteration_ppe_rtol < 1:
+        raise ValueError(f"iteration_ppe_rtol must lie in (0, 1), got {iteration_ppe_rtol}")
     sim.prepare()
     if not sim.history.time:
         sim._record()
+    run_params = sim.params
+    loose = (run_params if iteration_ppe_rtol is None
+             else dataclasses.replace(run_params, ppe_rtol=max(iteration_ppe_rtol, run_params.ppe_rtol)))
     start = time.perf_counter()
     shape = sim.state.velocities.shape
-    unforced = np.zeros_like(sim.g)
     iterations: list[int] = []
-
-    first, solve = sim.step_from(np.zeros(shape))
-    iterations.append(solve.iterations)
-    c = first.velocities.ravel()
-    c_norm = float(np.linalg.norm(c))
-    if not c_norm > 0:
-        raise ValueError("the first step from rest does not move the fluid: no body force to solve for")
-    # A product is evaluated on x scaled to the first step's largest speed, so that a unit
-    # Krylov vector never trips the solver's CFL check; A is linear, so the scale divides out.
-    speed = float(np.max(np.abs(c)))
-
     bar = None
     if progress:
         from tqdm.auto import tqdm
 
-        bar = tqdm(total=max_products, unit="product", desc="ISPH GMRES", leave=False)
+        bar = tqdm(total=max_steps, unit="step", desc="ISPH steady (Anderson)", leave=False)
 
-    def product(x: np.ndarray) -> np.ndarray:
-        top = float(np.max(np.abs(x)))
-        if top == 0.0:
-            return np.zeros_like(x)
-        scale = speed / top
-        new, solve = sim.step_from((scale * x).reshape(shape), unforced)
+    def step(v: np.ndarray, guess: np.ndarray | None):
+        sim.params = loose
+        try:  # each step is kept, so the last one is the state returned
+            new, solve = sim.step_from(v.reshape(shape), pressure_guess=guess, keep=True)
+        finally:
+            sim.params = run_params
         iterations.append(solve.iterations)
         if bar is not None:
             bar.update(1)
-        return x - new.velocities.ravel() / scale
+        return new.velocities.ravel(), solve.pressure
 
-    def report(residual: float) -> None:
-        if bar is not None:
-            bar.set_postfix(residual=f"{residual:.2e}")
-
-    operator = spla.LinearOperator((c.size, c.size), matvec=product, dtype=float)
-    # scipy's maxiter counts restart cycles, and each cycle ends with one product that
-    # recomputes the true residual: a cycle costs restart + 1 products
-    restart = min(restart, max_products - 1)
     try:
-        x, _ = spla.gmres(operator, c, rtol=rtol, atol=0.0, restart=restart,
-                          maxiter=max_products // (restart + 1), callback=report,
-                          callback_type="pr_norm")
+        x = np.zeros(int(np.prod(shape)))
+        g, p = step(x, None)
+        f = g - x
+        scale = float(np.linalg.norm(f))
+        if not scale > 0:
+            raise ValueError("the first step from rest does not move the fluid: no body force to solve for")
+        d_f: list[np.ndarray] = []
+        d_g: list[np.ndarray] = []
+        d_p: list[np.ndarray] = []
+        residual = 1.0
+        while len(iterations) < max_steps:
+            if d_f:
+                gamma = _mixing(np.stack(d_f, axis=1), f)
+                x = g - np.stack(d_g, axis=1) @ gamma
+                guess = p - np.stack(d_p, axis=1) @ gamma
+            else:
+                x, guess = g, p
+            g_new, p_new = step(x, guess)
+            f_new = g_new - x
+            if memory:
+                d_f.append(f_new - f)
+                d_g.append(g_new - g)
+                d_p.append(p_new - p)
+                if len(d_f) > memory:
+                    del d_f[0], d_g[0], d_p[0]
+            g, p, f = g_new, p_new, f_new
+            residual = float(np.linalg.norm(f)) / scale
+            if bar is not None:
+                bar.set_postfix(residual=f"{residual:.2e}")
+            if residual < rtol:
+                break
     finally:
         if bar is not None:
             bar.close()
-    final, solve = sim.step_from(x.reshape(shape), keep=True)
-    iterations.append(solve.iterations)
-    residual = float(np.linalg.norm(final.velocities.ravel() - x)) / c_norm
     wall = time.perf_counter() - start
     sim._record()
     return Result(
@@ -150,4 +178,4 @@ def steady_state(sim: Simulation, rtol: float = DEFAULT_RTOL, restart: int = DEF
         cell_volume=sim.domain.volume, fixed_point_residual=residual)
 
 
-__all__ = ["steady_state", "DEFAULT_RTOL", "DEFAULT_RESTART", "DEFAULT_MAX_PRODUCTS"]
+__all__ = ["steady_state", "DEFAULT_RTOL", "DEFAULT_MEMORY", "DEFAULT_MAX_STEPS", "ITERATION_PPE_RTOL"]

@@ -175,20 +175,21 @@ def test_a_csv_bed_of_any_length_gets_a_lattice(tmp_path):
 # --- smoke run ---------------------------------------------------------------------------
 
 @pytest.mark.filterwarnings("ignore")
-def test_gmres_and_time_stepping_give_one_permeability():
+def test_anderson_and_time_stepping_give_one_permeability():
     """The two ways to a bed run's steady state find the same fixed point (the coarse
     D/dp = 5.2 bed, 24 across, one force): the time-stepped run stops when U changes by
-    less than STEADY_TOLERANCE per window, so the two permeabilities agree to that; GMRES
-    takes several times fewer steps (6-7 x on the study bed, docs/2026-12-17-sph-bed-sweep.md)."""
+    less than STEADY_TOLERANCE per window, so the two permeabilities agree to that; the
+    accelerated solve takes several times fewer steps (4 x on the study bed at 64 across,
+    docs/2026-12-17-sph-bed-sweep.md)."""
     pytest.importorskip("spheropack")
     case = PackedBed(diameter_ratio=5.2, superficial_velocity=1e-4)
-    gmres = bed_runs.run_packed_bed(case, 24, solver="gmres")
+    accelerated = bed_runs.run_packed_bed(case, 24, solver="anderson")
     stepped = bed_runs.run_packed_bed(case, 24, solver="time-stepping")
-    assert gmres["all_steady"] and stepped["all_steady"]
-    assert gmres["fixed_point_residual_per_velocity"][0] < 1e-4
+    assert accelerated["all_steady"] and stepped["all_steady"]
+    assert accelerated["fixed_point_residual_per_velocity"][0] < 1e-4
     assert stepped["fixed_point_residual_per_velocity"] == [None]
-    assert gmres["permeability"] == pytest.approx(stepped["permeability"], rel=bed_runs.STEADY_TOLERANCE)
-    assert gmres["iterations"] < stepped["iterations"] / 3
+    assert accelerated["permeability"] == pytest.approx(stepped["permeability"], rel=bed_runs.STEADY_TOLERANCE)
+    assert accelerated["iterations"] < stepped["iterations"] / 3
 
 
 def test_run_packed_bed_smoke():
@@ -207,7 +208,7 @@ def test_run_packed_bed_smoke():
     assert record["permeability"] > 0 and record["darcy_r2"] <= 1.0
     assert len(record["darcy_velocity"]) == len(record["darcy_pressure_gradient"]) == 2
     assert record["iterations"] <= 2 * 4  # two runs of at most 4 steps
-    assert record["steady_solver"] == "gmres" and len(record["fixed_point_residual_per_velocity"]) == 2
+    assert record["steady_solver"] == "anderson" and len(record["fixed_point_residual_per_velocity"]) == 2
     assert record["bed_length"] == pytest.approx(case.length_in_particle_diameters * case.particle_diameter)
     assert record["sph_periods"] == 2 and math.isfinite(record["force_ratio"])
     assert len(record["profile_velocity_ratio"]) == len(record["profile_velocity_wall_distance_dp"])

@@ -1,4 +1,4 @@
-"""The GMRES steady state of fixed-particle runs (sph.steady) against time stepping."""
+"""The accelerated steady state of fixed-particle runs (sph.steady) against time stepping."""
 
 import numpy as np
 import pytest
@@ -15,24 +15,24 @@ def _channel(**params):
     return sph.setups.plane_channel(12, fixed_particles=True, wall_model="dummy", **params)
 
 
-def test_gmres_reaches_the_time_stepped_steady_state():
+def test_anderson_reaches_the_time_stepped_steady_state():
     """Same fixed point: the superficial velocities agree to the time stepping's own
-    stopping tolerance plus GMRES's (DEFAULT_RTOL = 1e-4 on the step residual), in
-    ~50 x fewer steps."""
-    gmres = steady_state(_channel(), progress=False)
+    stopping tolerance plus the accelerated solve's (DEFAULT_RTOL = 1e-4 on the step
+    residual), in over ten times fewer steps."""
+    accelerated = steady_state(_channel(), progress=False)
     stepped = _channel().run(end_time=5.0, steady_tolerance=TIME_STEPPING_TOLERANCE, steady_window=0.05,
                              progress=False)
-    assert gmres.steady and stepped.steady
-    u_gmres, u_stepped = gmres.superficial_velocity[0], stepped.superficial_velocity[0]
-    assert abs(u_gmres / u_stepped - 1.0) < 2 * TIME_STEPPING_TOLERANCE
-    assert gmres.steps < stepped.steps / 10
+    assert accelerated.steady and stepped.steady
+    u_accelerated, u_stepped = accelerated.superficial_velocity[0], stepped.superficial_velocity[0]
+    assert abs(u_accelerated / u_stepped - 1.0) < 2 * TIME_STEPPING_TOLERANCE
+    assert accelerated.steps < stepped.steps / 10
 
 
-def test_the_residual_is_recomputed_and_an_unconverged_solve_says_so():
-    """fixed_point_residual comes from one more step, not from GMRES's estimate: two
-    products cannot resolve the channel's profile, so the solve must report not steady."""
-    short = steady_state(_channel(), max_products=3, progress=False)
-    assert short.steps == 5  # the first step, two products and the residual's, the check
+def test_an_unconverged_solve_says_so():
+    """Three steps cannot reach the channel's profile: the solve must stop at its cap and
+    report not steady, with the residual it stopped at."""
+    short = steady_state(_channel(), max_steps=3, progress=False)
+    assert short.steps == 3
     assert not short.steady
     assert short.fixed_point_residual > 1e-4
     full = steady_state(_channel(), progress=False)
@@ -40,7 +40,7 @@ def test_the_residual_is_recomputed_and_an_unconverged_solve_says_so():
 
 
 def test_a_fixed_particle_step_is_affine_in_the_velocity():
-    """What GMRES relies on: step(a v1 + b v2) - c = a (step(v1) - c) + b (step(v2) - c),
+    """What the acceleration relies on: step(a v1 + b v2) = a step(v1) + b step(v2) unforced,
     here with a pressure solve that does work (a sphere in a periodic cell), to the PPE's
     relative tolerance (1e-8) times the condition of the map (checked at 1e-6)."""
     sim = sph.setups.sphere_in_periodic_cell(12, fixed_particles=True, wall_model="dummy")
@@ -66,5 +66,5 @@ def test_steady_state_refuses_a_run_that_is_not_linear():
         steady_state(_channel(pressure_gauge="non_negative"), progress=False)
     with pytest.raises(ValueError, match="rtol"):
         steady_state(_channel(), rtol=1.5, progress=False)
-    with pytest.raises(ValueError, match="max_products"):
-        steady_state(_channel(), max_products=1, progress=False)
+    with pytest.raises(ValueError, match="max_steps"):
+        steady_state(_channel(), max_steps=1, progress=False)

@@ -143,9 +143,9 @@ QUANTITIES: dict[str, Quantity] = {
     "darcy_pressure_gradient": _Q("Pa m^-1", "pressure gradient rho g of each body-force run"),
     "steps_per_velocity": _Q("1", "time steps of each body-force run"),
     "steady_per_velocity": _Q("", "whether each body-force run was steady"),
-    "steady_solver": _Q("", "how each SPH bed run reached its steady state: gmres or time-stepping"),
-    "fixed_point_residual_per_velocity": _Q("1", "per GMRES run: |step(v) - v| / |first step from rest| "
-                                            "recomputed at the solution (None: time-stepped)"),
+    "steady_solver": _Q("", "how each SPH bed run reached its steady state: anderson or time-stepping"),
+    "fixed_point_residual_per_velocity": _Q("1", "per accelerated run: |step(v) - v| / |first step from rest| "
+                                            "at its last step (None: time-stepped)"),
     "all_steady": _Q("", "whether every body-force run was steady"),
     "steady_window_s": _Q("s", "window over which steadiness was judged"),
     "profile_porosity_wall_distance_dp": _Q("1", "distance from the wall over d_p (porosity profile)"),

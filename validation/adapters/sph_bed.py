@@ -13,7 +13,7 @@ one plain function per step:
 
 * :func:`validation.beds.geometry.sph_bed_geometry` -- the case's packing on an SPH
   lattice fitted to its period;
-* :func:`steady_run` -- one SPH run at one body force to steady state (by GMRES,
+* :func:`steady_run` -- one SPH run at one body force to steady state (accelerated,
   :mod:`sph.steady`, or by time stepping: STEADY_SOLVER);
 * :func:`validation.beds.darcy.darcy_fit` -- dP/L = (mu / k) U through the origin, with
   R^2, where the case asks for more than one force;
@@ -74,14 +74,14 @@ MIN_WINDOW_STEPS = 25
 #: Cap on the simulated time of one run, in windows.
 MAX_WINDOWS = 40
 
-#: How a bed run reaches its steady state. "gmres": :func:`sph.steady.steady_state`, the
-#: fixed point of the fixed-particle step solved by GMRES (each product one step); it is
-#: the same discrete steady state (k within 3e-5 of the time-stepped one), and on the study
-#: bed at 40 / 64 across it took 12 / 19 products against 85 / 120 time steps, 2.6 / 1.9 x
-#: less wall time (docs/2026-12-17-sph-bed-sweep.md, "Steady state by GMRES"). "time-stepping": :meth:`sph.solver.Simulation.run` until U changes by less than
-#: STEADY_TOLERANCE per window.
-STEADY_SOLVERS = ("gmres", "time-stepping")
-STEADY_SOLVER = "gmres"
+#: How a bed run reaches its steady state. "anderson": :func:`sph.steady.steady_state`, the
+#: fixed-particle steps accelerated by Anderson mixing; the same discrete steady state (k
+#: within 3e-5 of the time-stepped one), on the study bed at 64 across in 32 steps and 40 s
+#: against 120 steps and 201 s (docs/2026-12-17-sph-bed-sweep.md, "Steady state by
+#: acceleration"). "time-stepping": :meth:`sph.solver.Simulation.run` until U changes by
+#: less than STEADY_TOLERANCE per window.
+STEADY_SOLVERS = ("anderson", "time-stepping")
+STEADY_SOLVER = "anderson"
 
 #: Below this many particles across D a bed run is a smoke-level run of the pipeline (the
 #: kernel support 3 h spans more than a particle diameter): its steps are capped (first
@@ -152,9 +152,9 @@ def steady_run(geometry: BedGeometry, case: PackedBed, body_acceleration: float,
                max_steps: int | None = None, solver: str = STEADY_SOLVER):
     """One SPH run of the bed at ``body_acceleration`` [m/s^2] along z to steady state.
 
-    The lattice is ``geometry.lattice``. ``solver`` (STEADY_SOLVERS): "gmres" solves for
-    the steady state from rest (``sph.steady.steady_state``, at most ``max_steps``
-    steps in all (at least 4), default its own cap on products); "time-stepping" steps with the steady-state window
+    The lattice is ``geometry.lattice``. ``solver`` (STEADY_SOLVERS): "anderson" solves
+    for the steady state from rest (``sph.steady.steady_state``, at most ``max_steps``
+    steps, default its own cap); "time-stepping" steps with the steady-state window
     max(``min_window`` [s], MIN_WINDOW_STEPS time steps) and stops when steady
     (STEADY_TOLERANCE) or after ``max_windows`` windows (or ``max_steps``), from
     ``initial_state`` if given: a :class:`sph.solver.State` (positions, velocities,
@@ -163,12 +163,12 @@ def steady_run(geometry: BedGeometry, case: PackedBed, body_acceleration: float,
     """
     import sph.setups
     from sph.solver import State
-    from sph.steady import DEFAULT_MAX_PRODUCTS, steady_state
+    from sph.steady import DEFAULT_MAX_STEPS, steady_state
 
     if solver not in STEADY_SOLVERS:
         raise ValueError(f"solver must be one of {STEADY_SOLVERS}, got {solver!r}")
-    if solver == "gmres" and initial_state is not None:
-        raise ValueError("the GMRES solve starts from rest; initial_state is for solver='time-stepping'")
+    if solver == "anderson" and initial_state is not None:
+        raise ValueError("the accelerated solve starts from rest; initial_state is for solver='time-stepping'")
 
     across = geometry.lattice.particles_across(geometry.tube_diameter)
     sim = sph.setups.tube_segment(across, geometry.tube_diameter, geometry.length, spheres=geometry.spheres,
@@ -182,10 +182,9 @@ def steady_run(geometry: BedGeometry, case: PackedBed, body_acceleration: float,
                           initial_state.pressure.copy(), initial_state.density.copy())
     window = max(min_window, MIN_WINDOW_STEPS * sim.dt)
     try:
-        if solver == "gmres":
-            # max_steps counts every step: the first from rest and the final check too
-            products = DEFAULT_MAX_PRODUCTS if max_steps is None else max(max_steps - 2, 2)
-            result = steady_state(sim, max_products=products, progress=show_progress())
+        if solver == "anderson":
+            result = steady_state(sim, max_steps=DEFAULT_MAX_STEPS if max_steps is None else max(max_steps, 2),
+                                  progress=show_progress())
         else:
             result = sim.run(end_time=max_windows * window, max_steps=max_steps,
                              steady_tolerance=STEADY_TOLERANCE, steady_window=window, record_every=5,
@@ -212,7 +211,7 @@ def run_packed_bed(case: PackedBed, resolution: float, max_steps_per_velocity: i
        the bed's permeability and one run is enough (``body_forces`` = 1).
     3. With ``body_forces`` = N > 1, N - 1 more runs at rho g_i = mu U_i / k_1 aimed at
        U_i = i / (N - 1) U (:func:`target_fractions`), in increasing order, each from rest
-       (GMRES) or from the previous state with velocities and pressure scaled by the
+       (Anderson) or from the previous state with velocities and pressure scaled by the
        force ratio (time stepping); k is then
        the slope of the Darcy fit dP/L = (mu / k) U through the origin over all N runs
        (:func:`validation.beds.darcy.darcy_fit`, seed Fig. 5), and
@@ -221,7 +220,7 @@ def run_packed_bed(case: PackedBed, resolution: float, max_steps_per_velocity: i
        repulsion, a clipped pressure) or a run was not steady; ``force_ratio`` is k of
        the last run over k of the first.
     Steady window (time stepping): max(2 k_est / nu, MIN_WINDOW_STEPS time steps); step
-    (or GMRES product) caps below COARSE_RESOLUTION: COARSE_STEP_CAPS.
+    (or accelerated step) caps below COARSE_RESOLUTION: COARSE_STEP_CAPS.
     4. Radial profiles: porosity of the packing (exact, ``radial_porosity_profile``), SPH
        fluid fraction sum(m/rho)/V_annulus and the local superficial axial velocity over U
        (:func:`radial_bins`, bin = one particle spacing) at the last run.
@@ -233,9 +232,9 @@ def run_packed_bed(case: PackedBed, resolution: float, max_steps_per_velocity: i
     ``all_steady``, with N > 1 darcy_r2, force_dependence and force_ratio, the profiles (distances in
     particle diameters), wall_time_s, iterations. ``max_steps_per_velocity`` caps the
     steps of each run (tests). ``solver``: how each run reaches its steady state
-    (STEADY_SOLVERS; with "gmres" every force is solved from rest and the record's
-    ``fixed_point_residual_per_velocity`` gives each solve's recomputed residual, None
-    for time-stepped runs).
+    (STEADY_SOLVERS; with "anderson" every force is solved from rest and the record's
+    ``fixed_point_residual_per_velocity`` gives each solve's last residual, None for
+    time-stepped runs).
     """
     start = time.perf_counter()
     geometry = sph_bed_geometry(case, resolution)
@@ -269,7 +268,7 @@ def run_packed_bed(case: PackedBed, resolution: float, max_steps_per_velocity: i
     state, previous_g = result.state, g
     for fraction in target_fractions(case.body_forces):
         g = float(case.viscosity * fraction * case.superficial_velocity / (k_first * case.density))
-        if solver == "gmres":  # from rest: each force solved on its own
+        if solver == "anderson":  # from rest: each force solved on its own
             state = None
         else:
             ratio = g / previous_g

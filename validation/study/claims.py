@@ -266,7 +266,7 @@ def claim_bed_force_independence(table: pd.DataFrame) -> Claim:
     With fixed particles there is no repulsion, no shifting and no convective term
     (``BED_SPH_PARAMETERS``, ``sph.parameters.SPHParameters.fixed_particles``), so the
     discrete bed problem is linear in the body force, which is why one steady run per
-    bed gives k. With the GMRES solver (the default) both forces are solved from rest,
+    bed gives k. With the accelerated solver (the default) both forces are solved from rest,
     independently, so the ratio measures anything in the scheme that is not linear in
     the force (the PPE tolerance, the pressure gauge, a clipped quantity) plus each
     solve's distance from its fixed point. With time stepping the second run continues
@@ -274,8 +274,8 @@ def claim_bed_force_independence(table: pd.DataFrame) -> Claim:
     the first run was from steady when its test stopped it. Tolerance: a time-stepped run
     stops when U changes by less than STEADY_TOLERANCE over a window
     (``validation.adapters.sph_bed``), so two steady runs may differ by up to twice that;
-    a GMRES solve at ``sph.steady.DEFAULT_RTOL`` came within 3e-5 of the time-stepped k
-    (docs/2026-12-17-sph-bed-sweep.md, "Steady state by GMRES"), well inside it.
+    an accelerated solve at ``sph.steady.DEFAULT_RTOL`` came within 3e-5 of the time-stepped k
+    (docs/2026-12-17-sph-bed-sweep.md, "Steady state by acceleration"), well inside it.
     """
     name = "sph-bed-force-independence"
     statement = (f"The coarse SPH bed (D/dp = {LINEARITY_BED.diameter_ratio:g}) gives the same permeability at two body "
@@ -320,16 +320,16 @@ def claim_beds_steady(table: pd.DataFrame) -> Claim:
     """Every SPH bed run of the campaign reached its steady state.
 
     A permeability is a steady-state quantity (seed eq. 1: k = mu U / (dP/L)). An SPH
-    bed run solved by GMRES (``validation.adapters.sph_bed.STEADY_SOLVER``, the default) is
-    steady when one step from its solution changes the velocity by less than
-    ``sph.steady.DEFAULT_RTOL`` times the first step from rest, recomputed after the solve;
+    bed run solved by Anderson acceleration (``validation.adapters.sph_bed.STEADY_SOLVER``,
+    the default) is steady when its last step changed the velocity by less than
+    ``sph.steady.DEFAULT_RTOL`` times the first step from rest;
     a time-stepped one when U changes by less than STEADY_TOLERANCE over a window. Either
-    may instead hit its cap (products or steps; fewer below 24 across, the smoke-level
+    may instead hit its step cap (fewer below 24 across, the smoke-level
     runs) and then is not steady. This claim counts the runs of every SPH bed run of the table, each body force of each bed
     and resolution, that ended steady; one that did not is named in the note.
     """
     name = "sph-beds-steady"
-    statement = ("Every SPH packed-bed run reached steady state (GMRES: fixed-point residual below 1e-4; "
+    statement = ("Every SPH packed-bed run reached steady state (accelerated: fixed-point residual below 1e-4; "
                  "time stepping: relative change of U per window below 1e-3)")
     source = ("seed eq. 1 (k from the steady flow); sph.steady.DEFAULT_RTOL, "
               "validation.adapters.sph_bed.STEADY_TOLERANCE")
