@@ -21,6 +21,28 @@ after ours: 31.5 s and 30.8 s.
     2 threads, --ppe-rtol 1e-5              7.6 s   4.1x      16.4     0.733
     2 threads, --accurate                  11.2 s   2.8x      40.1     0.768
 
+Measured again 2026-12-17 on a quiet machine of this kind (commit 75b96fd), interleaved,
+two rounds; PySPH 70.4 s and 65.6 s:
+
+    ours                                   wall             vs PySPH
+    NUMBA_NUM_THREADS=1                    33.9 s / 35.4 s  2.08x / 1.85x
+    2 threads (OMP_WAIT_POLICY PASSIVE,    25.4 s / 23.6 s  2.77x / 2.78x
+      the package's default)
+    2 threads, OMP_WAIT_POLICY=ACTIVE      20.6 s / 20.9 s  3.43x / 3.14x
+
+What does not scale is the passive wait, not the arithmetic: profiled (cProfile, 200
+steps), every kernel runs 1.6-1.77 x faster on two threads (BiCGSTAB 13.1 -> 7.5 s, PPE
+fill 4.0 -> 2.3 s, shifting 3.5 -> 2.2 s, viscous term 2.4 -> 1.5 s, density 2.2 -> 1.4 s,
+neighbour query 2.1 -> 1.2 s), while a step opens ~250 parallel regions (BiCGSTAB alone
+five per iteration) of ~10^4 particles each, and one such region (a max-norm reduction
+over 10^4 rows) costs 28 us with two passively waiting threads, 13 us with spinning ones
+and 21 us on one thread. With spinning threads the whole run scales as its kernels do
+(1.65-1.69 x); the package keeps PASSIVE because on a shared machine spinning threads
+cost far more (see sph/__init__.py), so on a dedicated machine set OMP_WAIT_POLICY=ACTIVE.
+The serial numpy passes of a step (the CFL checks, the skin test, the periodic wrap;
+~4 % of a step on two threads) are one parallel pass each since that commit
+(``sph.arrays``): 28.9 / 30.7 s before, 27.1 / 26.8 s after, side by side.
+
 200 MiB peak. At h/L0 = 1 neither configuration follows the exact decay closely (the
 Taylor-Green tests assert the accuracy at the seed's h/L0 = 1.5). The neighbour query in one
 pass took the serial run from 18.6 s to 16.4 s (measured side by side with the commit

@@ -16,8 +16,10 @@ import os
 # passive waiting and 158 ms on one thread. On a quiet machine a short spin pays instead
 # (one PPE solve, 10^4 unknowns, 2 threads: passive 42 ms, GOMP_SPINCOUNT=10000 28 ms,
 # but 98 ms against passive's 57 with one busy process beside it; the 400-step
-# Taylor-Green benchmark: 40.1 s passive, 35.8 s with the spin). The shared machines this
-# suite runs on favour passive; on a dedicated one, set GOMP_SPINCOUNT=10000. Set before
+# Taylor-Green benchmark: 40.1 s passive, 35.8 s with the spin; measured again quiet,
+# 24.5 s passive, 21.1 s with OMP_WAIT_POLICY=ACTIVE: benchmarks/taylor_green.py). The
+# shared machines this suite runs on favour passive; on a dedicated one, set
+# OMP_WAIT_POLICY=ACTIVE (or GOMP_SPINCOUNT=10000). Set before
 # numba's threading layer starts; a user's own setting wins.
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 

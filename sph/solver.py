@@ -128,8 +128,8 @@ class Result:
     density: float
     viscosity: float
     cell_volume: float
-    #: With :func:`sph.steady.steady_state`: |v_{n+1} - v_n| / |v_1 - v_0| of one step from
-    #: the solution (v_1 - v_0: the first step from rest); None for a time-stepped run.
+    #: With :func:`sph.steady.steady_state`: |v_{n+1} - v_n| / |v_1 - v_0| of its last step
+    #: (v_1 - v_0: the first step from rest); None for a time-stepped run.
     fixed_point_residual: float | None = None
 
     @property
