@@ -5,7 +5,10 @@
 runs the bed pipeline of the harness (validation.adapters.sph_bed.run_packed_bed: a calibration
 run and four body forces, each to steady state, Darcy fit through the origin) on one
 D/dp at n particles across the tube (the seed's L0 = 6.25 um in a 200 um tube is n = 32)
-and prints the particle count, the steps, the wall time, k, R^2 and k / Ergun. The
+and prints the particle count, the steps, the wall time, k, R^2 and k / Ergun, the
+peak memory per particle, the microseconds per particle-step of the steps and the wall
+time of each part (packing and lattice, set-up and relaxation, steps). ``--solver``
+picks how each run reaches its steady state (default the adapter's). The
 issue's target: one D/dp at the seed's Table 2 resolution, four velocities, to steady
 state, under 30 minutes on 2 cores.
 
@@ -82,7 +85,7 @@ import argparse
 import resource
 import time
 
-from validation.adapters.sph_bed import run_packed_bed
+from validation.adapters.sph_bed import STEADY_SOLVER, STEADY_SOLVERS, run_packed_bed
 from validation.cases import PackedBed
 from validation.study.instances import BED_SUPERFICIAL_VELOCITY
 
@@ -93,18 +96,27 @@ def main(argv=None):
     parser.add_argument("--n", type=float, default=32.0, help="SPH particles across the tube")
     parser.add_argument("--velocity", type=float, default=BED_SUPERFICIAL_VELOCITY,
                         help="superficial velocity of the case [m/s]")
+    parser.add_argument("--solver", default=STEADY_SOLVER, choices=STEADY_SOLVERS)
+    parser.add_argument("--body-forces", type=int, default=1, help="body forces per bed (Darcy fit from 2)")
     args = parser.parse_args(argv)
-    case = PackedBed(diameter_ratio=args.diameter_ratio, superficial_velocity=args.velocity)
+    case = PackedBed(diameter_ratio=args.diameter_ratio, superficial_velocity=args.velocity,
+                     body_forces=args.body_forces)
     start = time.perf_counter()
-    record = run_packed_bed(case, args.n)
+    record = run_packed_bed(case, args.n, solver=args.solver)
     wall = time.perf_counter() - start
     print(f"diameter_ratio={args.diameter_ratio:g} n={args.n:g} particles={record['n_particles']} "
           f"steps={record['iterations']}")
     print(f"porosity={record['porosity']:.4f} permeability={record['permeability']:.4e} "
           f"ergun={record['ergun_permeability']:.4e} "
           f"k_over_ergun={record['permeability'] / record['ergun_permeability']:.3f} "
-          f"darcy_r2={record['darcy_r2']:.6f}")
-    print(f"peak_rss_mib={resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f}")
+          f"darcy_r2={record.get('darcy_r2', float('nan')):.6f}")
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    particle_steps = record["n_particles"] * record["iterations"]
+    print(f"peak_rss_mib={peak / 2**20:.0f} bytes_per_particle={peak / record['n_particles']:.0f} "
+          f"us_per_particle_step={1e6 * record['solve_wall_s'] / particle_steps:.2f} "
+          f"mean_ppe_iterations={record['mean_ppe_iterations']:.1f} solver={record['steady_solver']}")
+    print(f"geometry_s={record['geometry_wall_s']:.1f} setup_s={record['setup_wall_s']:.1f} "
+          f"solve_s={record['solve_wall_s']:.1f}")
     print(f"wall_s={wall:.1f}")
 
 

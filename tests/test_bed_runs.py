@@ -204,6 +204,9 @@ def test_run_packed_bed_smoke():
     for key in ("porosity", "sph_porosity", "permeability", "darcy_r2", "ergun_permeability",
                 "pressure_gradient", "wall_time_s", "k_reichelt", "k_foumeny"):
         assert math.isfinite(record[key]), key
+    parts = record["geometry_wall_s"] + record["setup_wall_s"] + record["solve_wall_s"]
+    assert min(record["geometry_wall_s"], record["setup_wall_s"], record["solve_wall_s"]) > 0
+    assert parts <= record["wall_time_s"]
     assert 0.3 < record["porosity"] < 0.6
     assert record["permeability"] > 0 and record["darcy_r2"] <= 1.0
     assert len(record["darcy_velocity"]) == len(record["darcy_pressure_gradient"]) == 2

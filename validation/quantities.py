@@ -147,6 +147,9 @@ QUANTITIES: dict[str, Quantity] = {
     "fixed_point_residual_per_velocity": _Q("1", "per accelerated run: |step(v) - v| / |first step from rest| "
                                             "at its last step (None: time-stepped)"),
     "all_steady": _Q("", "whether every body-force run was steady"),
+    "geometry_wall_s": _Q("s", "SPH bed: wall time of the packing and the lattice fitted to it"),
+    "setup_wall_s": _Q("s", "SPH bed: wall time of the simulations' set-up and lattice relaxation"),
+    "solve_wall_s": _Q("s", "SPH bed: wall time of the steps to steady state"),
     "steady_window_s": _Q("s", "window over which steadiness was judged"),
     "profile_porosity_wall_distance_dp": _Q("1", "distance from the wall over d_p (porosity profile)"),
     "profile_porosity": _Q("1", "radial porosity of the packing"),

@@ -230,7 +230,9 @@ def run_packed_bed(case: PackedBed, resolution: float, max_steps_per_velocity: i
     k_<correlation> for each wall correlation, the per-run lists (``darcy_velocity``,
     ``darcy_pressure_gradient``, ``steps_per_velocity``, ``steady_per_velocity``),
     ``all_steady``, with N > 1 darcy_r2, force_dependence and force_ratio, the profiles (distances in
-    particle diameters), wall_time_s, iterations. ``max_steps_per_velocity`` caps the
+    particle diameters), wall_time_s and its parts (``geometry_wall_s``: the packing and
+    the lattice; ``setup_wall_s``: the simulations' set-up and the lattice relaxation;
+    ``solve_wall_s``: the steps), iterations. ``max_steps_per_velocity`` caps the
     steps of each run (tests). ``solver``: how each run reaches its steady state
     (STEADY_SOLVERS; with "anderson" every force is solved from rest and the record's
     ``fixed_point_residual_per_velocity`` gives each solve's last residual, None for
@@ -238,6 +240,7 @@ def run_packed_bed(case: PackedBed, resolution: float, max_steps_per_velocity: i
     """
     start = time.perf_counter()
     geometry = sph_bed_geometry(case, resolution)
+    geometry_wall = time.perf_counter() - start
     packing, lattice = geometry.packing, geometry.lattice
     dp = packing.mean_particle_diameter
     porosity = packing.porosity()
@@ -256,6 +259,7 @@ def run_packed_bed(case: PackedBed, resolution: float, max_steps_per_velocity: i
                                                lattice.box_side))
 
     g = float(body_accelerations(case, k_est, [CALIBRATION_FRACTION])[0])
+    run_start = time.perf_counter()
     sim, result = steady_run(geometry, case, g, min_window, velocity_scale, None, max_steps=first_cap,
                              solver=solver)
     first_velocity = superficial(result)
@@ -265,6 +269,8 @@ def run_packed_bed(case: PackedBed, resolution: float, max_steps_per_velocity: i
     velocities, gradients = [first_velocity], [case.density * g]
     steps, steady = [int(result.steps)], [bool(result.steady)]
     residuals = [result.fixed_point_residual]
+    solve_wall = [float(result.wall_time_s)]
+    run_wall = time.perf_counter() - run_start
     state, previous_g = result.state, g
     for fraction in target_fractions(case.body_forces):
         g = float(case.viscosity * fraction * case.superficial_velocity / (k_first * case.density))
@@ -275,8 +281,11 @@ def run_packed_bed(case: PackedBed, resolution: float, max_steps_per_velocity: i
             state = state.copy()
             state.velocities *= ratio
             state.pressure *= ratio
+        run_start = time.perf_counter()
         sim, result = steady_run(geometry, case, g, min_window, velocity_scale, state, max_steps=next_cap,
                                  solver=solver)
+        run_wall += time.perf_counter() - run_start
+        solve_wall.append(float(result.wall_time_s))
         state, previous_g = result.state, g
         velocities.append(superficial(result))
         gradients.append(case.density * g)
@@ -338,6 +347,9 @@ def run_packed_bed(case: PackedBed, resolution: float, max_steps_per_velocity: i
         "time_step": float(result.time_step),
         "mean_ppe_iterations": float(result.mean_ppe_iterations),
         "iterations": int(sum(steps)),
+        "geometry_wall_s": geometry_wall,
+        "setup_wall_s": run_wall - sum(solve_wall),
+        "solve_wall_s": sum(solve_wall),
         "wall_time_s": time.perf_counter() - start,
     })
     return record
