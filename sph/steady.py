@@ -22,13 +22,13 @@ what makes it cheap here:
   steps use ``iteration_ppe_rtol`` (default 1e-6). The permeability does not notice (the
   study bed at 64 across: 2.400683e-12 against 2.400678e-12 with every step at 1e-8),
   while finishing at the run's tolerance, i.e. iterating on until a 1e-8 step's residual
-  passes too, doubled the steps (43 against 31 at 64 across) for the same k to 3e-6.
+  passes too, took 43 steps against 31 at 64 across for the same k to 3e-6.
 
-Measured on the study bed (D/dp = 5.2, 64 across, one thread, quiet): 120 time steps and
-201 s against 32 Anderson steps and ~45 s for the same permeability (to 3e-5); GMRES with
-exact products (scipy) took 21 steps of ~6 x the PPE iterations, 93 s; with its products
-loosened to 1e-6 it stalled (docs/2026-12-17-sph-bed-sweep.md, "Steady state by
-acceleration"). Written here rather than taken from ``scipy.optimize.anderson`` because the
+Measured on the study bed (D/dp = 5.2, 64 across, one thread, quiet, side by side): 120
+time steps and 245 s against 30 Anderson steps and 63 s for the same permeability (to
+2e-5); GMRES with exact products (scipy) took 21 steps of ~6 x the PPE iterations; with
+its products loosened to 1e-6 it stalled. At D/dp = 15.1 (522,707 particles, two threads)
+40 steps against 145 (docs/2026-12-17-sph-bed-sweep.md, "Steady state by acceleration"). Written here rather than taken from ``scipy.optimize.anderson`` because the
 mixing weights must also mix the pressure guesses, which scipy's solver does not expose.
 
 Stopping test: |G(v) - v| < ``rtol`` |c|, one step changing the velocity by less than
@@ -51,7 +51,7 @@ from .solver import Result, Simulation
 DEFAULT_RTOL = 1e-4
 #: Earlier steps mixed into each iterate (memory: 2 x dim + 1 vectors of n_fluid per step).
 DEFAULT_MEMORY = 20
-#: PPE tolerance of the steps before the last (the run's own ppe_rtol for the last one).
+#: PPE tolerance of the steps (never tighter than the run's own ppe_rtol).
 ITERATION_PPE_RTOL = 1e-6
 #: Steps after which the solve gives up and reports ``steady = False``.
 DEFAULT_MAX_STEPS = 400
