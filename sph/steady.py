@@ -28,8 +28,10 @@ Measured on the study bed (D/dp = 5.2, 64 across, one thread, quiet, side by sid
 time steps and 245 s against 30 Anderson steps and 63 s for the same permeability (to
 2e-5); GMRES with exact products (scipy) took 21 steps of ~6 x the PPE iterations; with
 its products loosened to 1e-6 it stalled. At D/dp = 15.1 (522,707 particles, two threads)
-40 steps against 145 (docs/2026-12-17-sph-bed-sweep.md, "Steady state by acceleration"). Written here rather than taken from ``scipy.optimize.anderson`` because the
-mixing weights must also mix the pressure guesses, which scipy's solver does not expose.
+40 steps against 145 (docs/2026-12-17-sph-bed-sweep.md, "Steady state by acceleration").
+
+Written here rather than taken from ``scipy.optimize.anderson`` because the mixing
+weights must also mix the pressure guesses, which scipy's solver does not expose.
 
 Stopping test: |G(v) - v| < ``rtol`` |c|, one step changing the velocity by less than
 ``rtol`` times the first step from rest. ``Result.fixed_point_residual`` is that ratio at
