@@ -29,6 +29,13 @@ time (that one was on a loaded machine). Cost per step, ``--scaling 16 24 32 --s
 step, 17.3 / 21.9 / 18.7 us per particle-step: linear in the particle count within the
 spread of the PPE iterations of the first steps.
 
+Measured 2026-12-17 (quiet, 2 threads), one after the other: n = 32 to steady state 567.8 s
+at commit e116eb6 and 502.0 s at 8908bd7 (before sph.arrays and sph.steady; K = 2.7825 and
+4.1 PPE iterations per step in both); per step, interleaved (``--scaling 32 --steps 30``),
+0.972 / 0.982 s before and 0.984 / 1.000 s after. So the step is the same to 1-2 % and the
+full runs differ by more than that, which this pair does not separate from the machine's
+drift (the Taylor-Green anchor moved 63.5-74.6 s within the same hour).
+
 Observed order of the error 2.0-2.2 (12 -> 16 -> 24 -> 32); Richardson with order 2
 from n = 24 and 32 gives K = 2.844, 0.07 % from 2.8419. Before the lattice relaxation
 was added (this benchmark's first run) n = 12 and 16 gave 2.27 and 2.31. The traction-integrated drag is 0.592 / 0.691 /
