@@ -2,8 +2,8 @@
 
     python benchmarks/sph_bed.py --diameter-ratio 5.2 --n 32
 
-runs the bed pipeline of the harness (validation.adapters.sph_bed.run_packed_bed: a calibration
-run and four body forces, each to steady state, Darcy fit through the origin) on one
+runs the bed pipeline of the harness (validation.adapters.sph_bed.run_packed_bed: one run to
+steady state; with --body-forces N, N - 1 more and the Darcy fit through the origin) on one
 D/dp at n particles across the tube (the seed's L0 = 6.25 um in a 200 um tube is n = 32)
 and prints the particle count, the steps, the wall time, k, R^2 and k / Ergun, the
 peak memory per particle, the microseconds per particle-step of the steps and the wall

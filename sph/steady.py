@@ -51,7 +51,7 @@ from .solver import Result, Simulation
 #: Relative tolerance on |G(v) - v| / |first step from rest|. At 1e-4 the permeability of
 #: the study bed (40 / 64 across) agrees with time stepping's to 1e-5 / 3e-5.
 DEFAULT_RTOL = 1e-4
-#: Earlier steps mixed into each iterate (memory: 2 x dim + 1 vectors of n_fluid per step).
+#: Earlier steps mixed into each iterate (memory: 2 x dim + 1 vectors of n_fluid per step kept).
 DEFAULT_MEMORY = 20
 #: PPE tolerance of the steps (never tighter than the run's own ppe_rtol).
 ITERATION_PPE_RTOL = 1e-6
@@ -71,14 +71,14 @@ def _check_linear(sim: Simulation) -> None:
 
 
 def _mixing(differences: np.ndarray, residual: np.ndarray) -> np.ndarray:
-    """gamma minimising |residual - differences gamma| (columns: residual differences).
+    """gamma minimising |residual - differences^T gamma| (rows: residual differences).
 
-    Through the small Gram matrix, whose cost is one pass over the columns; its
+    Through the small Gram matrix, whose cost is one pass over the rows; its
     pseudo-inverse drops the directions that lost their information (near-parallel
-    columns), which is what keeps the mixing stable.
+    rows), which is what keeps the mixing stable.
     """
-    gram = differences.T @ differences
-    return np.linalg.pinv(gram, rcond=1e-12, hermitian=True) @ (differences.T @ residual)
+    gram = differences @ differences.T
+    return np.linalg.pinv(gram, rcond=1e-12, hermitian=True) @ (differences @ residual)
 
 
 def steady_state(sim: Simulation, rtol: float = DEFAULT_RTOL, memory: int = DEFAULT_MEMORY,
@@ -142,25 +142,28 @@ def steady_state(sim: Simulation, rtol: float = DEFAULT_RTOL, memory: int = DEFA
         scale = float(np.linalg.norm(f))
         if not scale > 0:
             raise ValueError("the first step from rest does not move the fluid: no body force to solve for")
-        d_f: list[np.ndarray] = []
-        d_g: list[np.ndarray] = []
-        d_p: list[np.ndarray] = []
+        # the last `memory` differences of residuals, outputs and pressures, one row each,
+        # written in turn into preallocated rows (the mixing does not depend on their order)
+        d_f = np.empty((memory, f.size))
+        d_g = np.empty((memory, f.size))
+        d_p = np.empty((memory, p.size))
+        kept = 0
         residual = 1.0
         while len(iterations) < max_steps:
-            if d_f:
-                gamma = _mixing(np.stack(d_f, axis=1), f)
-                x = g - np.stack(d_g, axis=1) @ gamma
-                guess = p - np.stack(d_p, axis=1) @ gamma
+            if kept:
+                gamma = _mixing(d_f[:kept], f)
+                x = g - gamma @ d_g[:kept]
+                guess = p - gamma @ d_p[:kept]
             else:
                 x, guess = g, p
             g_new, p_new = step(x, guess)
             f_new = g_new - x
             if memory:
-                d_f.append(f_new - f)
-                d_g.append(g_new - g)
-                d_p.append(p_new - p)
-                if len(d_f) > memory:
-                    del d_f[0], d_g[0], d_p[0]
+                row = (len(iterations) - 2) % memory
+                np.subtract(f_new, f, out=d_f[row])
+                np.subtract(g_new, g, out=d_g[row])
+                np.subtract(p_new, p, out=d_p[row])
+                kept = min(kept + 1, memory)
             g, p, f = g_new, p_new, f_new
             residual = float(np.linalg.norm(f)) / scale
             if bar is not None:

@@ -76,8 +76,8 @@ MAX_WINDOWS = 40
 
 #: How a bed run reaches its steady state. "anderson": :func:`sph.steady.steady_state`, the
 #: fixed-particle steps accelerated by Anderson mixing; the same discrete steady state (k
-#: within 3e-5 of the time-stepped one), on the study bed at 64 across in 32 steps and 40 s
-#: against 120 steps and 201 s (docs/2026-12-17-sph-bed-sweep.md, "Steady state by
+#: within 3e-5 of the time-stepped one), on the study bed at 64 across in 30 steps and 63 s
+#: against 120 steps and 245 s, side by side (docs/2026-12-17-sph-bed-sweep.md, "Steady state by
 #: acceleration"). "time-stepping": :meth:`sph.solver.Simulation.run` until U changes by
 #: less than STEADY_TOLERANCE per window.
 STEADY_SOLVERS = ("anderson", "time-stepping")
