@@ -19,9 +19,11 @@ def annulus_areas(distance, radius):
 
 def test_lbm_bed_velocity_profile_adds_up_to_the_superficial_velocity(lbm_available):
     record = get_backend("lbm").run(QUICK_BED, LBM_QUICK_BED_RESOLUTION)
-    # the bed's period-2 mode, whose mean the record is: measured -1.9e-3 here (omega 1.5), where
-    # a pipe and the ordered arrays give round-off (docs/2026-12-17-lbm.md, "A period-2 mode")
-    assert 1e-4 < abs(record["lbm_step_alternation"]) < 1e-2
+    # the bed's period-2 mode (-1.9e-3 here time-stepped, omega 1.5: docs/2026-12-17-lbm.md, "A
+    # period-2 mode") is removed by the Anderson mixing the beds use: measured 2.6e-8
+    # (tests/test_lbm_anderson.py has both sides)
+    assert record["lbm_steady_solver"] == "anderson"
+    assert abs(record["lbm_step_alternation"]) < 1e-6
     dp = record["particle_diameter"]
     radius = 0.5 * QUICK_BED.diameter_ratio * dp
     distance = np.asarray(record["profile_velocity_wall_distance_dp"]) * dp

@@ -112,7 +112,9 @@ QUANTITIES: dict[str, Quantity] = {
     "steady_change": _Q("1", "relative change of the flow rate over the last steady-state check"),
     "lbm_wall": _Q("", "no-slip rule at the walls: bouzidi (interpolated) or bounce-back (half-way)"),
     "lbm_omega_even": _Q("1", "even (viscous) TRT relaxation rate of the run, nu_lu = (1/omega - 1/2) / 3"),
-    "lbm_step_alternation": _Q("1", "relative flow-rate difference of the last two steps (the period-2 mode)"),
+    "lbm_step_alternation": _Q("1", "relative flow-rate difference of the last two steps (the period-2 mode left)"),
+    "lbm_steady_solver": _Q("", "how the LBM reached steady state: time-stepping or anderson (mixing of strides)"),
+    "lbm_threads": _Q("1", "OpenMP threads of the LBM kernel"),
     "n_cells": _Q("1", "lattice cells of the box"),
     # packed beds
     "porosity": _Q("1", "exact porosity of the packing (fluid fraction of the tube slice)"),

@@ -21,7 +21,7 @@ import numpy as np
 
 from .. import analytic
 from .geometry import Solids
-from .solver import LBMResult, lattice_viscosity, solve_lbm
+from .solver import DEFAULT_WALL, LBMResult, lattice_viscosity, solve_lbm
 
 
 def _whole_cells(length, dx, name):
@@ -314,6 +314,9 @@ class LBMPackedTubeResult:
 PACKED_TUBE_VISCOSITY_COEFFICIENT = 0.035
 #: the range of omega_even a packed tube is run at (nu_lu 0.5 ... 0.0185)
 PACKED_TUBE_OMEGA_RANGE = (0.5, 1.8)
+#: how a packed tube reaches steady state (:func:`reference.lbm.solve_lbm`, ``steady_solver``):
+#: its slow pressure modes, ~nu (D/d_p)^2 steps, are what Anderson mixing removes
+PACKED_TUBE_STEADY_SOLVER = "anderson"
 
 
 def packed_tube_relaxation_rate(diameter_ratio, voxels_per_diameter):
@@ -348,7 +351,8 @@ def packed_tube_relaxation_rate(diameter_ratio, voxels_per_diameter):
 
 
 def lbm_packed_tube(tube_radius, length, centres, radii, voxels_per_diameter,
-                    viscosity=1e-3, body_force_density=1.0, omega_even=None, **solver_options):
+                    viscosity=1e-3, body_force_density=1.0, omega_even=None,
+                    steady_solver=None, **solver_options):
     """Permeability of a periodic slice of a packed tube on D3Q19 (flow along +z).
 
     Same geometry convention as :func:`reference.bed.solve_packed_tube`: tube radius
@@ -366,7 +370,10 @@ def lbm_packed_tube(tube_radius, length, centres, radii, voxels_per_diameter,
     mass drift exceeds the default ``max_mass_drift`` (1e-3) at 8 voxels per d_p.
 
     ``omega_even`` None (default): :func:`packed_tube_relaxation_rate` for this D/d_p and
-    resolution, which reaches steady state in 3-9 times fewer steps than omega = 1.
+    resolution, which reaches steady state in 3-9 times fewer time steps than omega = 1.
+    ``steady_solver`` None (default): :data:`PACKED_TUBE_STEADY_SOLVER` (Anderson mixing,
+    2.4-2.8 times fewer steps again; see :func:`reference.lbm.solve_lbm`) with half-way
+    walls, which it needs, and time stepping with the others.
     """
     centres = np.asarray(centres, dtype=float)
     radii = np.broadcast_to(np.asarray(radii, dtype=float), (len(centres),))
@@ -381,8 +388,12 @@ def lbm_packed_tube(tube_radius, length, centres, radii, voxels_per_diameter,
                     tube_centre=(0.0, 0.0))
     if omega_even is None:
         omega_even = packed_tube_relaxation_rate(2.0 * tube_radius / d_p, d_p / dx)
+    if steady_solver is None:
+        wall = solver_options.get("wall", DEFAULT_WALL)
+        steady_solver = PACKED_TUBE_STEADY_SOLVER if wall == "bounce-back" else "time-stepping"
     result = solve_lbm(solids, lower, size, dx, viscosity=viscosity, omega_even=omega_even,
-                       body_force_density=body_force_density, flow_axis=2, **solver_options)
+                       body_force_density=body_force_density, flow_axis=2, steady_solver=steady_solver,
+                       **solver_options)
     box_area = size[0] * size[1]
     tube_area = math.pi * tube_radius**2
     superficial = result.superficial_velocity * box_area / tube_area

@@ -27,7 +27,7 @@ from functools import lru_cache
 import numpy as np
 
 from .geometry import Solids, count_boundary_links, hydraulic_diameter, link_wall_distances, voxelise
-from .steady import SteadyStateMonitor
+from .steady import AndersonMixing, SteadyStateMonitor
 
 #: TRT magic parameter Lambda = (1/w_even - 1/2)(1/w_odd - 1/2); 3/16 puts half-way
 #: bounce-back walls exactly half-way for Poiseuille flow (Ginzburg & d'Humieres 2003).
@@ -42,6 +42,9 @@ WALLS = ("bouzidi", "quadratic", "bounce-back")
 DEFAULT_WALL = "bouzidi"
 
 DEFAULT_MAX_MEMORY = 16e9
+
+#: ways to the steady state (see :func:`solve_lbm`, ``steady_solver``)
+STEADY_SOLVERS = ("time-stepping", "anderson")
 
 
 class LBMUnavailable(RuntimeError):
@@ -144,7 +147,11 @@ class LBMResult:
     of every check, how the run approached steady state.  ``step_alternation`` is the
     relative difference of the flow rate between the last two steps, (Q_next - Q_now) /
     mean: the size of the period-2 mode whose mean the fields are (0 to the steady
-    tolerance where there is none).
+    tolerance where there is none; ~1e-8 after Anderson mixing, which removes the mode).
+    ``steady_solver`` says how the steady state was reached; with "anderson",
+    ``check_interval`` is the stride, ``flow_history`` has one entry per stride and
+    ``fixed_point_residual`` is the last stride's change of the fluid PDFs relative to the
+    first's (NaN when time-stepped).
     """
 
     permeability: float
@@ -176,6 +183,8 @@ class LBMResult:
     memory_estimate_bytes: float
     n_threads: int
     step_alternation: float
+    steady_solver: str = "time-stepping"
+    fixed_point_residual: float = math.nan
     velocity: np.ndarray = field(repr=False, compare=False)
     solid: np.ndarray = field(repr=False, compare=False)
     flow_history: tuple = field(default=(), repr=False, compare=False)
@@ -234,17 +243,12 @@ def _free_size_kernel(dim, n_threads):
     threads) and process for any box (about 1.6x slower than fixed sizes here)."""
     from lbmpy import LBMOptimisation
     from lbmpy.creationfunctions import create_lb_function
-    from pystencils import CreateKernelConfig
 
     config, _ = _lb_config(dim)
     # the field names LatticeBoltzmannStep gives its PDF arrays (name "lbm")
     config = replace(config, field_name="lbm_pdfSrc", temporary_field_name="lbm_pdfTmp")
-    kernel_config = CreateKernelConfig()
-    if n_threads > 1:
-        kernel_config.cpu.openmp.enable = True
-        kernel_config.cpu.openmp.num_threads = n_threads
     return create_lb_function(lbm_config=config, lbm_optimisation=LBMOptimisation(),
-                              config=kernel_config)
+                              config=_kernel_config(n_threads))
 
 
 @lru_cache(maxsize=None)
@@ -304,22 +308,118 @@ def _step_class():
     return _Step
 
 
+def _kernel_config(n_threads):
+    """pystencils' kernel configuration, OpenMP on with ``n_threads`` > 1.
+
+    Through ``CreateKernelConfig.cpu.openmp``: lbmpy 2.0's ``LatticeBoltzmannStep`` drops
+    an ``optimization={"openmp": n}`` without a word (only the keys of its own list pass),
+    so a kernel built that way runs on one thread whatever was asked (measured: 100 % CPU,
+    not 200 %, with two threads asked, until this was found)."""
+    from pystencils import CreateKernelConfig
+
+    kernel_config = CreateKernelConfig()
+    if n_threads > 1:
+        kernel_config.cpu.openmp.enable = True
+        kernel_config.cpu.openmp.num_threads = int(n_threads)
+    return kernel_config
+
+
 def _make_step(shape, n_threads, kernel_params, fixed_loop_sizes=True):
     LatticeBoltzmannStep = _step_class()
 
     config, omega_even = _lb_config(len(shape))
-    optimization = {"openmp": n_threads} if n_threads > 1 else {}
     if fixed_loop_sizes:
         # compiled per box shape (C++ compile ~10 s, cached on disk by pystencils)
         step = LatticeBoltzmannStep(domain_size=tuple(shape), periodicity=True,
-                                    lbm_config=config, optimization=optimization,
+                                    lbm_config=config, config=_kernel_config(n_threads),
                                     kernel_params=kernel_params)
     else:
         step = LatticeBoltzmannStep(domain_size=tuple(shape), periodicity=True,
                                     lbm_kernel=_free_size_kernel(len(shape), n_threads),
-                                    lbm_config=config, optimization=optimization,
+                                    lbm_config=config, config=_kernel_config(n_threads),
                                     fixed_loop_sizes=False, kernel_params=kernel_params)
     return step, omega_even
+
+
+@dataclass
+class _History:
+    steps: list = field(default_factory=list)
+    flows: list = field(default_factory=list)
+
+
+#: Fewest strides an Anderson run takes before it may count as steady
+ANDERSON_MIN_STRIDES = 6
+
+
+def _anderson_steady(step, dh, fluid, stencil, flow_axis, force_lu, tolerance, max_steps, memory, stride,
+                     progress, shape):
+    """Run ``step`` to its steady state by Anderson mixing of ``stride`` steps at a time.
+
+    The fixed point sought is that of G = S^stride, S one lattice step, over the fluid
+    cells' PDFs (the solid cells' are rewritten by the walls before they are read).
+    ``stride`` is odd, so that the period-2 mode of half-way walls (S's eigenvalue -1,
+    see ``two_step_fields`` in :func:`solve_lbm`) is one G acts on as -1 and the mixing
+    removes, instead of a direction in which G is the identity.
+
+    Steady when the flow rate Q of the images stayed within ``tolerance`` (relative) over
+    the last half of the run, after at least ANDERSON_MIN_STRIDES strides. Not the
+    residual |G(x) - x| of the PDFs: it is dominated by modes that do not move Q, and fell
+    slowly at fine lattices (D/d_p = 15.1, 24 voxels per d_p: 1.3e-3 of the first after
+    777 steps, 6.3e-4 after 1050), while on the 8-voxel bed Q was within 1e-6 of its
+    limit once the residual was 1e-3. Not the change over the last few strides either:
+    the mixed Q wanders in slow waves (15.1 at 16 voxels: from -1.1e-5 to +7e-6 of its
+    final value over 400 steps), and a wave's crest changes by 1e-8 per stride. Over half
+    the run, as in the time-stepped test's log-time view, a wave must have died out
+    (docs/2026-12-17-lbm.md, "Steady state by Anderson mixing").
+    Returns (steps, loop seconds, stride, the relative range of Q over the last half,
+    history, the last residual relative to the first stride's).
+    """
+    ghosts = dh.ghost_layers_of_field(step.pdf_array_name)
+    interior = tuple(slice(ghosts, -ghosts) for _ in shape)
+
+    def pdfs():
+        return dh.cpu_arrays[step.pdf_array_name][interior]
+
+    axis_velocities = stencil[:, flow_axis]
+    n_fluid = int(np.count_nonzero(fluid))
+    x = pdfs()[fluid].ravel()
+    # the hydrodynamic moments (density, momentum) of the residual, which the mixing minimises
+    moments = np.column_stack([np.ones(len(stencil)), stencil])
+    mixing = AndersonMixing(x.size, memory, residual_size=n_fluid * moments.shape[1])
+    history = _History()
+    bar = _progress_bar(progress, shape)
+    steps, loop_time, first = 0, 0.0, None
+    try:
+        while True:
+            t0 = time.perf_counter()
+            step.run(stride)
+            loop_time += time.perf_counter() - t0
+            steps += stride
+            g = pdfs()[fluid].ravel()
+            if not np.all(np.isfinite(g)):
+                raise LBMUnstable(f"non-finite PDFs after {steps} steps")
+            flow = float((g.reshape(n_fluid, -1) @ axis_velocities).sum()) - 0.5 * force_lu[flow_axis] * n_fluid
+            history.steps.append(steps)
+            history.flows.append(flow)
+            late = np.asarray(history.flows)[np.asarray(history.steps) >= steps / 2.0]
+            spread = float(np.ptp(late) / abs(flow)) if flow else math.inf
+            residual = float(np.linalg.norm(g - x))
+            first = residual if first is None else first
+            relative = residual / first if first > 0 else 0.0
+            if bar is not None:
+                bar.update(stride)
+                bar.set_postfix(flow_range=f"{spread:.1e}", residual=f"{relative:.1e}", refresh=False)
+            if len(history.flows) >= ANDERSON_MIN_STRIDES and spread < tolerance:
+                return steps, loop_time, stride, spread, history, relative
+            if steps >= max_steps:
+                raise LBMNotSteady(f"Anderson: flow rate still moving by {spread:.2e} over the last half of the run "
+                                   f"after {steps} steps (tolerance {tolerance:g}); raise max_steps")
+            x = mixing.next(x, g, ((g - x).reshape(n_fluid, -1) @ moments).ravel())
+            view = pdfs()
+            view[fluid] = x.reshape(n_fluid, -1)
+    finally:
+        if bar is not None:
+            bar.close()
 
 
 def _progress_bar(enabled, shape):
@@ -346,7 +446,8 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
               target_velocity=0.02, max_reynolds=0.05, tolerance=1e-6, check_interval=None,
               max_steps=200_000, n_threads=1, max_memory_bytes=DEFAULT_MAX_MEMORY,
               max_mass_drift=1e-3, permeability_guess=None, fixed_loop_sizes=True,
-              progress=False, lattice_force=None):
+              progress=False, lattice_force=None, steady_solver="time-stepping",
+              anderson_memory=8, anderson_stride=None):
     """Steady Stokes flow through a periodic box of solids, and its permeability.
 
     Parameters
@@ -402,8 +503,11 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
     max_steps : int
         Cap; :class:`LBMNotSteady` when reached before steady state.
     n_threads : int
-        OpenMP threads of the kernels (lbmpy ``optimization={'openmp': n}``); default
-        1, so that runs in parallel workers do not oversubscribe the cores.
+        OpenMP threads of the stream-collide kernel (pystencils
+        ``CreateKernelConfig.cpu.openmp``); default 1, so that runs in parallel workers
+        do not oversubscribe the cores, and because on the 2-core machine two threads
+        were slower than one (the 15.1 bed's box at 16 voxels per d_p: 12.8-15.1 MLUPS
+        against 18.3-19.4, ``benchmarks/lbm.py --bed 15.1 16``).
     max_memory_bytes : float
         Refuse (ValueError) boxes whose :func:`memory_estimate` exceeds this
         (default 16e9 bytes); raise it to run larger boxes.
@@ -417,6 +521,23 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         for any shape.
     progress : bool
         Show a bar on stderr (tqdm): steps, MLUPS and the estimated change still to come.
+    steady_solver : {"time-stepping", "anderson"}
+        How the steady state is reached.  "time-stepping": run and watch the flow rate
+        (``tolerance`` as above).  "anderson": Anderson mixing (:class:`~reference.lbm.
+        steady.AndersonMixing`) of ``anderson_stride`` steps at a time, with
+        ``anderson_memory`` earlier strides mixed in, the residual measured on the
+        density and momentum of the cells; steady when the flow rate stayed within
+        ``tolerance`` over the last half of the run.  With half-way walls only
+        (``wall="bounce-back"``, which conserve mass exactly: the mixing cannot see
+        the total mass, so a wall that leaks it drifts).  Measured on the seed beds,
+        8 voxels per d_p, one thread, against time stepping: see
+        ``docs/2026-12-17-lbm.md``, "Steady state by Anderson mixing".  It also
+        removes the period-2 mode (the result's ``step_alternation`` ~1e-8), whose mean
+        the time-stepped result reads.
+    anderson_memory : int
+        Earlier strides mixed in (>= 1); each costs two copies of the fluid PDFs.
+    anderson_stride : int or None
+        Odd number of steps per mixing; default the first ``check_interval`` made odd.
     lattice_force : float or None
         The lattice body force g_lu itself, instead of the one chosen from
         ``target_velocity`` and ``max_reynolds``: for runs away from the creeping limit
@@ -438,6 +559,19 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         raise ValueError("lower and size must both have 2 or 3 entries")
     if wall not in WALLS:
         raise ValueError(f"wall must be one of {WALLS}, got {wall!r}")
+    if steady_solver not in STEADY_SOLVERS:
+        raise ValueError(f"steady_solver must be one of {STEADY_SOLVERS}, got {steady_solver!r}")
+    if steady_solver == "anderson" and wall != "bounce-back":
+        # the total mass is a mode a step leaves alone (eigenvalue 1), which the mixing
+        # cannot see; interpolated walls leak mass a little every step, and the mixing
+        # then extrapolates along that mode (a sphere in a tube, Bouzidi walls: the mass
+        # changed by -7.6e5 times itself)
+        raise ValueError(f"steady_solver='anderson' needs wall='bounce-back' (exact mass), got wall={wall!r}")
+    if steady_solver == "anderson" and not (isinstance(anderson_memory, int) and anderson_memory >= 1):
+        raise ValueError(f"anderson_memory must be a whole number >= 1, got {anderson_memory!r}")
+    if anderson_stride is not None and not (isinstance(anderson_stride, int) and anderson_stride >= 1
+                                            and anderson_stride % 2 == 1):
+        raise ValueError(f"anderson_stride must be an odd whole number of steps >= 1, got {anderson_stride!r}")
     if not 0 <= flow_axis < dim:
         raise ValueError(f"flow_axis must be in 0..{dim - 1}, got {flow_axis}")
     if wall == "quadratic" and abs(omega_even - 1.0) < 0.05:
@@ -564,43 +698,55 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         alternation = 2.0 * (q_next - q_now) / (q_next + q_now) if q_next + q_now else 0.0
         return 0.5 * (u_now + u_next), 0.5 * (rho_now + rho_next), elapsed, 0.5 * (q_now + q_next), alternation
 
-    monitor = SteadyStateMonitor(tolerance=tolerance, interval=max(2, check_interval))
-    steps = 0
-    loop_time = 0.0
-    interval = monitor.interval
-    bar = _progress_bar(progress, shape)
-    try:
-        while True:
-            t0 = time.perf_counter()
-            step.run(interval - 1)
-            loop_time += time.perf_counter() - t0
-            steps += interval
-            u, rho, elapsed, flow, alternation = two_step_fields()
-            loop_time += elapsed
-            if not math.isfinite(flow):
-                raise LBMUnstable(f"non-finite velocity after {steps} steps")
-            speed_max = float(np.sqrt((u[fluid]**2).sum(axis=1)).max())
-            if speed_max > 0.1:
-                raise LBMUnstable(f"max lattice speed {speed_max:.3g} > 0.1 after {steps} steps "
-                                  f"(Mach limit); lower target_velocity or give a smaller "
-                                  f"permeability_guess")
-            decision = monitor.add(steps, flow)
-            change = decision.change
+    if steady_solver == "anderson":
+        steps, loop_time, interval, change, monitor, fixed_point_residual = _anderson_steady(
+            step, dh, fluid, stencil, flow_axis, force_lu, tolerance, max_steps, anderson_memory,
+            anderson_stride or (2 * (check_interval // 2) + 1), progress, shape)
+        u, rho, elapsed, flow, alternation = two_step_fields()
+        loop_time += elapsed
+        speed_max = float(np.sqrt((u[fluid]**2).sum(axis=1)).max())
+        if speed_max > 0.1:
+            raise LBMUnstable(f"max lattice speed {speed_max:.3g} > 0.1 after {steps} steps (Mach limit)")
+    else:
+        fixed_point_residual = math.nan
+        monitor = SteadyStateMonitor(tolerance=tolerance, interval=max(2, check_interval))
+        steps = 0
+        loop_time = 0.0
+        interval = monitor.interval
+        bar = _progress_bar(progress, shape)
+        try:
+            while True:
+                t0 = time.perf_counter()
+                step.run(interval - 1)
+                loop_time += time.perf_counter() - t0
+                steps += interval
+                u, rho, elapsed, flow, alternation = two_step_fields()
+                loop_time += elapsed
+                if not math.isfinite(flow):
+                    raise LBMUnstable(f"non-finite velocity after {steps} steps")
+                speed_max = float(np.sqrt((u[fluid]**2).sum(axis=1)).max())
+                if speed_max > 0.1:
+                    raise LBMUnstable(f"max lattice speed {speed_max:.3g} > 0.1 after {steps} steps "
+                                      f"(Mach limit); lower target_velocity or give a smaller "
+                                      f"permeability_guess")
+                decision = monitor.add(steps, flow)
+                change = decision.change
+                if bar is not None:
+                    bar.update(interval)
+                    bar.set_postfix(mlups=f"{fluid.size * steps / loop_time / 1e6:.3g}",
+                                    still_to_come="?" if decision.remaining is None else f"{decision.remaining:.1e}",
+                                    refresh=False)
+                if decision.steady:
+                    break
+                if steps >= max_steps:
+                    raise LBMNotSteady(
+                        f"flow rate still changing by {change:.2e} per {interval} steps after "
+                        f"{steps} steps (tolerance {tolerance:g}); raise max_steps")
+                interval = decision.interval
+        finally:
             if bar is not None:
-                bar.update(interval)
-                bar.set_postfix(mlups=f"{fluid.size * steps / loop_time / 1e6:.3g}",
-                                still_to_come="?" if decision.remaining is None else f"{decision.remaining:.1e}",
-                                refresh=False)
-            if decision.steady:
-                break
-            if steps >= max_steps:
-                raise LBMNotSteady(
-                    f"flow rate still changing by {change:.2e} per {interval} steps after "
-                    f"{steps} steps (tolerance {tolerance:g}); raise max_steps")
-            interval = decision.interval
-    finally:
-        if bar is not None:
-            bar.close()
+                bar.close()
+
 
     mass_drift = float(rho[fluid].sum() / n_fluid - 1.0)
     if abs(mass_drift) > max_mass_drift:
@@ -629,10 +775,11 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         check_interval=int(interval), steady_change=change,
         mlups=fluid.size * steps / loop_time / 1e6,
         wall_time_s=time.perf_counter() - start, memory_estimate_bytes=estimate,
-        n_threads=int(n_threads), step_alternation=alternation, velocity=u * scale, solid=inner_solid,
+        n_threads=int(n_threads), step_alternation=alternation, steady_solver=steady_solver,
+        fixed_point_residual=fixed_point_residual, velocity=u * scale, solid=inner_solid,
         flow_history=tuple(zip(monitor.steps, monitor.flows)))
 
 
 __all__ = ["LBMResult", "LBMUnavailable", "LBMNotSteady", "LBMUnstable", "Solids",
            "solve_lbm", "memory_estimate", "bytes_per_cell", "check_available",
-           "magic_odd_rate", "lattice_viscosity", "MAGIC", "WALLS", "DEFAULT_WALL"]
+           "magic_odd_rate", "lattice_viscosity", "MAGIC", "WALLS", "DEFAULT_WALL", "STEADY_SOLVERS"]

@@ -43,7 +43,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["SteadyStateMonitor", "SteadyDecision"]
+__all__ = ["SteadyStateMonitor", "SteadyDecision", "AndersonMixing"]
 
 
 @dataclass(frozen=True)
@@ -162,3 +162,71 @@ class SteadyStateMonitor:
         self._ratio_steps.append(step)
         self._ratios.append((ratio, linear_ratio))
         return SteadyDecision(bool(steady), self.interval, change, ratio, remaining)
+
+
+class AndersonMixing:
+    """Anderson mixing of a fixed-point iteration x -> G(x) (Anderson 1965, J. ACM 12, 547),
+    in the form of Walker & Ni (2011, SIAM J. Numer. Anal. 49, 1715, "type II").
+
+    Each call takes an iterate x and its image g = G(x) and returns the next iterate: the
+    combination of the last ``memory`` + 1 images whose residuals f = g - x combine to
+    the smallest norm. For an affine G this is GMRES on (I - A) x = c in disguise (Walker
+    & Ni, section 4): the slow modes that make plain iteration long are the ones it removes.
+
+    ``size`` is the length of the state vectors and ``residual_size`` that of the residual
+    the mixing minimises (default ``size``: g - x itself; the LBM passes the density and
+    momentum of g - x per cell, what the flow rate depends on: 4 numbers of the 19 PDFs);
+    the history is ``memory`` rows of each, written in turn into preallocated arrays
+    (the mixing does not depend on their order).
+    Written here rather than taken from ``scipy.optimize.anderson``: that solver decides
+    convergence on the residual itself and runs its own line search, i.e. extra images,
+    each a stretch of lattice steps; here the caller decides when to stop. The SPH has
+    its own (``sph.steady``, which also mixes pressure guesses): the reference solvers
+    import nothing from the SPH they check.
+
+    A linear map with one slow mode (eigenvalue 0.999) is solved in four images (the first
+    only starts the history), where plain iteration would need ~30,000 for the same
+    residual:
+
+    >>> a = np.diag([0.999, 0.5, 0.1]); c = np.ones(3)
+    >>> mixing, x = AndersonMixing(3, memory=3), np.zeros(3)
+    >>> for _ in range(4):
+    ...     x = mixing.next(x, a @ x + c)
+    >>> bool(np.linalg.norm(a @ x + c - x) < 1e-10), mixing.images
+    (True, 4)
+    """
+
+    def __init__(self, size: int, memory: int, residual_size: int | None = None):
+        if int(size) < 1 or int(memory) < 1:
+            raise ValueError(f"size and memory must be >= 1, got {size} and {memory}")
+        self.memory = int(memory)
+        self._d_f = np.empty((self.memory, int(size if residual_size is None else residual_size)))
+        self._d_g = np.empty((self.memory, int(size)))
+        self._f = None
+        self._g = None
+        self._kept = 0
+        #: images G(x) taken so far
+        self.images = 0
+
+    def next(self, x: np.ndarray, g: np.ndarray, residual: np.ndarray | None = None) -> np.ndarray:
+        """The next iterate from the iterate ``x`` and its image ``g`` (both kept unchanged).
+
+        ``residual``: the vector whose norm the mixing minimises, default g - x; any linear
+        function of g - x (of ``residual_size``) may stand for it, to weigh what matters.
+        """
+        f = g - x if residual is None else np.asarray(residual, dtype=float)
+        if self._f is not None:
+            row = (self.images - 1) % self.memory
+            np.subtract(f, self._f, out=self._d_f[row])
+            np.subtract(g, self._g, out=self._d_g[row])
+            self._kept = min(self._kept + 1, self.memory)
+        self._f, self._g = f, g.copy()
+        self.images += 1
+        if not self._kept:
+            return self._g.copy()
+        d_f = self._d_f[:self._kept]
+        # the small Gram matrix: one pass over the rows; its pseudo-inverse drops the
+        # directions that lost their information (near-parallel rows)
+        gram = d_f @ d_f.T
+        gamma = np.linalg.pinv(gram, rcond=1e-12, hermitian=True) @ (d_f @ f)
+        return self._g - gamma @ self._d_g[:self._kept]

@@ -68,6 +68,7 @@ def _solver_record(result: Any) -> dict[str, Any]:
             "lattice_reynolds_number": float(result.reynolds_number), "mass_drift": float(result.mass_drift),
             "steady_change": float(result.steady_change), "lbm_wall": str(result.wall),
             "lbm_omega_even": float(result.omega_even), "lbm_step_alternation": float(result.step_alternation),
+            "lbm_steady_solver": str(result.steady_solver), "lbm_threads": int(result.n_threads),
             "n_cells": int(math.prod(result.shape))}
 
 

@@ -1,0 +1,126 @@
+"""Anderson mixing to the LBM steady state, and the kernel's OpenMP threads.
+
+The mixing is checked on linear maps whose fixed point is known, then on a bed against
+time stepping: the same permeability, in fewer steps, with the period-2 mode of half-way
+walls removed (docs/2026-12-17-lbm.md, "Steady state by Anderson mixing").
+"""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from reference.lbm.steady import AndersonMixing
+
+FREE = dict(fixed_loop_sizes=False)
+EXAMPLE_BED = Path(__file__).parent.parent / "examples" / "bed-dp5.2.csv"
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), size=st.integers(2, 8))
+def test_full_memory_solves_an_affine_map_in_size_plus_one_images(seed, size):
+    # Walker & Ni (2011), section 4: with the whole history kept, Anderson mixing is
+    # GMRES on (I - A) x = c, which ends in at most size steps: size + 1 images here
+    # (the first image only starts the history). A is a random contraction with
+    # eigenvalues up to 0.999, the slow modes plain iteration takes ~10^4 images for.
+    rng = np.random.default_rng(seed)
+    basis = np.linalg.qr(rng.normal(size=(size, size)))[0]
+    a = basis @ np.diag(rng.uniform(-0.9, 0.999, size)) @ basis.T
+    c = rng.normal(size=size)
+    exact = np.linalg.solve(np.eye(size) - a, c)
+    mixing, x = AndersonMixing(size, memory=size), np.zeros(size)
+    for _ in range(size + 1):
+        x = mixing.next(x, a @ x + c)
+    assert np.linalg.norm(x - exact) <= 1e-6 * np.linalg.norm(exact)
+    # the same with the residual measured through an invertible weighting W (what the LBM
+    # does with the cells' moments): W (g - x) = 0 has the same solution
+    weights = np.eye(size) + 0.5 * rng.normal(size=(size, size)) / np.sqrt(size)
+    mixing, x = AndersonMixing(size, memory=size), np.zeros(size)
+    for _ in range(size + 1):
+        g = a @ x + c
+        x = mixing.next(x, g, weights @ (g - x))
+    assert np.linalg.norm(x - exact) <= 1e-6 * np.linalg.norm(exact)
+
+
+def test_short_memory_still_removes_one_slow_mode():
+    # one mode at 0.9999 among 49 fast ones spread over [-0.3, 0.3], a memory of 3 (far
+    # below the 50 that would make it GMRES): after 30 images the slow mode's error is
+    # 4e-9 of its size (measured), where plain iteration keeps 0.9999^30 = 0.997 of it
+    size = 50
+    a = np.diag(np.r_[0.9999, np.linspace(-0.3, 0.3, size - 1)])
+    c = np.ones(size)
+    exact = c / (1.0 - np.diag(a))
+    mixing, x = AndersonMixing(size, memory=3), np.zeros(size)
+    for _ in range(30):
+        x = mixing.next(x, a @ x + c)
+    assert abs(x[0] - exact[0]) < 1e-6 * exact[0]
+    assert mixing.images == 30
+
+
+def test_mixing_refuses_an_empty_state_or_memory():
+    with pytest.raises(ValueError, match="memory"):
+        AndersonMixing(10, memory=0)
+    with pytest.raises(ValueError, match="size"):
+        AndersonMixing(0, memory=3)
+
+
+def _example_bed(**options):
+    from reference.lbm import lbm_packed_tube
+    from validation.beds.packing import packing_from_csv
+
+    packing = packing_from_csv(EXAMPLE_BED)
+    return lbm_packed_tube(0.5 * packing.tube_diameter, packing.length, packing.centres, packing.radii, 8,
+                           wall="bounce-back", **FREE, **options).lbm
+
+
+def test_anderson_gives_the_time_stepped_bed_permeability_in_fewer_steps(lbm_available):
+    # The example bed (D/dp = 5.2), 8 voxels per d_p, half-way walls. Bound on k: each
+    # run stops within its tolerance (1e-6) of its own limit, so twice that, rounded up
+    # to 5e-6 as in test_reference_lbm's relaxation-rate test; measured 9.5e-8. Steps:
+    # measured 525 against 1102; three quarters are allowed. The period-2 mode of half-way walls
+    # (eigenvalue -1 of a step, an odd stride sees it as -1) is removed by the mixing:
+    # measured 2.6e-8 against 1.9e-3 left after time stepping.
+    stepped = _example_bed(steady_solver="time-stepping")
+    mixed = _example_bed(steady_solver="anderson")
+    assert (stepped.steady_solver, mixed.steady_solver) == ("time-stepping", "anderson")
+    assert mixed.permeability == pytest.approx(stepped.permeability, rel=5e-6)
+    assert mixed.steps < 0.75 * stepped.steps, (mixed.steps, stepped.steps)
+    assert abs(stepped.step_alternation) > 1e-4
+    assert abs(mixed.step_alternation) < 1e-6
+    assert mixed.check_interval % 2 == 1 and mixed.flow_history
+
+
+def test_a_capped_anderson_run_is_not_steady(lbm_available):
+    from reference.lbm import LBMNotSteady
+
+    with pytest.raises(LBMNotSteady, match="Anderson: flow rate still moving"):
+        _example_bed(steady_solver="anderson", max_steps=60)
+
+
+@pytest.mark.parametrize(("options", "match"), [
+    (dict(steady_solver="newton"), "steady_solver"),
+    (dict(steady_solver="anderson", anderson_memory=0), "anderson_memory"),
+    (dict(steady_solver="anderson", anderson_stride=20), "anderson_stride"),
+    (dict(steady_solver="anderson", wall="bouzidi"), "bounce-back"),
+])
+def test_bad_steady_options_are_refused_before_the_run(options, match):
+    from reference.lbm import Solids, solve_lbm
+
+    solids = Solids(centres=np.zeros((1, 3)), radii=np.array([2e-6]))
+    with pytest.raises(ValueError, match=match):
+        solve_lbm(solids, (-5e-6,) * 3, (10e-6,) * 3, 1e-6, **{"wall": "bounce-back", **options})
+
+
+@pytest.mark.parametrize("fixed_loop_sizes", [True, False])
+def test_two_threads_compile_an_openmp_kernel(lbm_available, fixed_loop_sizes):
+    # lbmpy's LatticeBoltzmannStep drops optimization={"openmp": n} without a word; the
+    # kernel built for two threads must carry the OpenMP loop, the one for one must not
+    from reference.lbm.solver import _make_step
+
+    params = {"omega_even": 1.0, "omega_odd": 1.2, "force_0": 0.0, "force_1": 0.0, "force_2": 0.0}
+    codes = {n: _make_step((6, 6, 6), n, params, fixed_loop_sizes)[0]._lbmKernels[0].kernel.get_c_code()
+             for n in (1, 2)}
+    assert "#pragma omp parallel" in codes[2] and "num_threads(2)" in codes[2]
+    assert "#pragma omp" not in codes[1]
