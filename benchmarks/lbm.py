@@ -21,7 +21,11 @@ plus one solid layer each side), and prints the projected time to steady state a
 1100-3500 steps at 8 voxels per d_p and up to 7800 at 16).
 
 Measured 2026-12-17 (2-core machine shared with other jobs, gcc 12, lbmpy 2.0):
-see ``docs/2026-12-17-lbm.md``.
+see ``docs/2026-12-17-lbm.md``.  Measured 2026-12-18, quiet, ``--bed 15.1 16 --threads 1 2 1
+2 --steps 40`` (2.07 M cells): 18.3 / 19.4 MLUPS on one thread, 12.8 / 15.1 on two, against
+a bound of 89 MLUPS (copy bandwidth 27.2 GB/s).  Before that date every "two threads" here
+was one: lbmpy 2.0 dropped ``optimization={"openmp": n}`` (docs/2026-12-17-lbm.md, "The
+kernel's threads").
 """
 
 import argparse

@@ -43,6 +43,22 @@ The serial numpy passes of a step (the CFL checks, the skin test, the periodic w
 ~4 % of a step on two threads) are one parallel pass each since that commit
 (``sph.arrays``): 28.9 / 30.7 s before, 27.1 / 26.8 s after, side by side.
 
+Measured again 2026-12-18 on a quiet machine of this kind (commit 8102e76), two rounds, PySPH
+before and after (59.1 s, 58.5 s), numba's GNU OpenMP at several spin counts between
+parallel regions (GOMP_SPINCOUNT; the package's default OMP_WAIT_POLICY=PASSIVE is 0):
+
+    2 threads                              round 1   round 2   vs PySPH (mean 58.8 s)
+    PASSIVE (the default)                  16.4 s    18.0 s    3.6x / 3.3x
+    GOMP_SPINCOUNT=300 / 1000 / 3000       15.2 / 16.4 / 15.7 s, 16.1 / 15.9 / 15.1 s
+    GOMP_SPINCOUNT=10000                   16.6 s    15.2 s
+    OMP_WAIT_POLICY=ACTIVE                 14.9 s    14.7 s    3.9x / 4.0x
+
+and with one busy process beside it (a Python loop on one core): PASSIVE 27.9 s, one thread
+26.9 s, GOMP_SPINCOUNT=1000 / 3000 / 10000 33.9 / 45.7 / 81.1 s. So the 3x holds at the
+default on this machine (it did not, 2.8x, earlier on 2026-12-17 on another of its kind,
+PySPH 66-70 s: the machines' speed moves by more than the wait policy does), and any spin
+costs more on a shared machine than it gains on a quiet one: the default stays PASSIVE.
+
 200 MiB peak. At h/L0 = 1 neither configuration follows the exact decay closely (the
 Taylor-Green tests assert the accuracy at the seed's h/L0 = 1.5). The neighbour query in one
 pass took the serial run from 18.6 s to 16.4 s (measured side by side with the commit

@@ -333,8 +333,10 @@ def test_packed_bed_permeability_barely_depends_on_the_relaxation_rate(lbm_avail
     packing = packing_from_csv(Path(__file__).parent.parent / "examples" / "bed-dp5.2.csv")
 
     def run(omega):
+        # time-stepped: the rule is about the steps of time stepping, and the period-2 mode
+        # (which Anderson mixing removes) is what this test reads
         return lbm_packed_tube(0.5 * packing.tube_diameter, packing.length, packing.centres, packing.radii, 8,
-                               wall="bounce-back", omega_even=omega, **FREE).lbm
+                               wall="bounce-back", omega_even=omega, steady_solver="time-stepping", **FREE).lbm
 
     dp = packing.mean_particle_diameter
     voxels = dp / (packing.length / round(8 * packing.length / dp))  # 18 cells along the slice: 7.91

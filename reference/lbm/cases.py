@@ -372,7 +372,7 @@ def lbm_packed_tube(tube_radius, length, centres, radii, voxels_per_diameter,
     ``omega_even`` None (default): :func:`packed_tube_relaxation_rate` for this D/d_p and
     resolution, which reaches steady state in 3-9 times fewer time steps than omega = 1.
     ``steady_solver`` None (default): :data:`PACKED_TUBE_STEADY_SOLVER` (Anderson mixing,
-    2.4-2.8 times fewer steps again; see :func:`reference.lbm.solve_lbm`) with half-way
+    2.1-3.1 times fewer steps again; see :func:`reference.lbm.solve_lbm`) with half-way
     walls, which it needs, and time stepping with the others.
     """
     centres = np.asarray(centres, dtype=float)
