@@ -36,6 +36,12 @@ at commit e116eb6 and 502.0 s at 8908bd7 (before sph.arrays and sph.steady; K = 
 full runs differ by more than that, which this pair does not separate from the machine's
 drift (the Taylor-Green anchor moved 63.5-74.6 s within the same hour).
 
+Measured 2026-12-18 (quiet, 2 threads), one after the other: n = 32 to steady state 579.3 s
+at commit f02a091 and 620.4 s at 32cb2ff, the commit that took 389.5 s on 2026-12-14 (its
+numba cache cold, which adds its compile time to its run; K = 2.7825, 575 steps, 4.1 PPE
+iterations per step in both). So the code has not made the run slower than the 6.5 min one;
+the machine takes ~10 min for that commit today.
+
 Observed order of the error 2.0-2.2 (12 -> 16 -> 24 -> 32); Richardson with order 2
 from n = 24 and 32 gives K = 2.844, 0.07 % from 2.8419. Before the lattice relaxation
 was added (this benchmark's first run) n = 12 and 16 gave 2.27 and 2.31. The traction-integrated drag is 0.592 / 0.691 /
