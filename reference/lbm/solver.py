@@ -149,7 +149,8 @@ class LBMResult:
     mean: the size of the period-2 mode whose mean the fields are (0 to the steady
     tolerance where there is none; ~1e-8 after Anderson mixing, which removes the mode).
     ``steady_solver`` says how the steady state was reached; with "anderson",
-    ``check_interval`` is the stride, ``flow_history`` has one entry per stride and
+    ``check_interval`` is the stride, ``steady_change`` the range of the flow rate over the
+    last half of the run (relative), ``flow_history`` has one entry per stride and
     ``fixed_point_residual`` is the last stride's change of the fluid PDFs relative to the
     first's (NaN when time-stepped).
     """
