@@ -17,9 +17,7 @@ import os
 # (one PPE solve, 10^4 unknowns, 2 threads: passive 42 ms, GOMP_SPINCOUNT=10000 28 ms,
 # but 98 ms against passive's 57 with one busy process beside it; the 400-step
 # Taylor-Green benchmark: 40.1 s passive, 35.8 s with the spin; measured again quiet,
-# 24.5 s passive, 21.1 s with OMP_WAIT_POLICY=ACTIVE; on another day 16.4-18.0 s passive,
-# 14.7-14.9 active, and with a busy process beside it passive 27.9 s against 33.9-81.1 s at
-# GOMP_SPINCOUNT 1000-10000: benchmarks/taylor_green.py). The
+# 24.5 s passive, 21.1 s with OMP_WAIT_POLICY=ACTIVE: benchmarks/taylor_green.py). The
 # shared machines this suite runs on favour passive; on a dedicated one, set
 # OMP_WAIT_POLICY=ACTIVE (or GOMP_SPINCOUNT=10000). Set before
 # numba's threading layer starts; a user's own setting wins.
