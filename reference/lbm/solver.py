@@ -404,7 +404,9 @@ def _anderson_steady(step, dh, fluid, stencil, flow_axis, force_lu, tolerance, m
             history.flows.append(flow)
             late = np.asarray(history.flows)[np.asarray(history.steps) >= steps / 2.0]
             spread = float(np.ptp(late) / abs(flow)) if flow else math.inf
-            residual = float(np.linalg.norm(g - x))
+            # one stride's change of the PDFs, formed once for its norm and its moments
+            change = g - x
+            residual = float(np.linalg.norm(change))
             first = residual if first is None else first
             relative = residual / first if first > 0 else 0.0
             if bar is not None:
@@ -415,7 +417,7 @@ def _anderson_steady(step, dh, fluid, stencil, flow_axis, force_lu, tolerance, m
             if steps >= max_steps:
                 raise LBMNotSteady(f"Anderson: flow rate still moving by {spread:.2e} over the last half of the run "
                                    f"after {steps} steps (tolerance {tolerance:g}); raise max_steps")
-            x = mixing.next(x, g, ((g - x).reshape(n_fluid, -1) @ moments).ravel())
+            x = mixing.next(x, g, (change.reshape(n_fluid, -1) @ moments).ravel())
             view = pdfs()
             view[fluid] = x.reshape(n_fluid, -1)
     finally:
