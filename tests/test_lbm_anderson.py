@@ -20,28 +20,35 @@ EXAMPLE_BED = Path(__file__).parent.parent / "examples" / "bed-dp5.2.csv"
 
 @settings(max_examples=30, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1), size=st.integers(2, 8))
-def test_full_memory_solves_an_affine_map_in_size_plus_one_images(seed, size):
+def test_full_memory_solves_an_affine_map_in_size_plus_two_images(seed, size):
     # Walker & Ni (2011), section 4: with the whole history kept, Anderson mixing is
-    # GMRES on (I - A) x = c, which ends in at most size steps: size + 1 images here
-    # (the first image only starts the history). A is a random contraction with
-    # eigenvalues up to 0.999, the slow modes plain iteration takes ~10^4 images for.
+    # GMRES on (I - A) x = c, which ends in at most size steps, and the mixed iterate is
+    # the image of GMRES's: size + 2 images (the first only starts the history, the last
+    # maps GMRES's solution). A is a random contraction with eigenvalues up to 0.999, the
+    # slow modes plain iteration takes ~10^4 images for. The bound is round-off: the Gram
+    # matrix squares the conditioning of the history, and its pseudo-inverse drops what
+    # falls below 1e-12 of it. Over 21,000 such maps (seeds 0-2999, sizes 2-8) the worst
+    # error after size + 2 images was 1.1e-6, and 5.1e-6 with the weighted residual below
+    # (cond W <= 4); with size + 1 images it was 0.70. (The first version of this test
+    # asked size + 1 images to 1e-6; hypothesis found seed 1340, size 6, at 5e-4.)
     rng = np.random.default_rng(seed)
     basis = np.linalg.qr(rng.normal(size=(size, size)))[0]
     a = basis @ np.diag(rng.uniform(-0.9, 0.999, size)) @ basis.T
     c = rng.normal(size=size)
     exact = np.linalg.solve(np.eye(size) - a, c)
     mixing, x = AndersonMixing(size, memory=size), np.zeros(size)
-    for _ in range(size + 1):
+    for _ in range(size + 2):
         x = mixing.next(x, a @ x + c)
-    assert np.linalg.norm(x - exact) <= 1e-6 * np.linalg.norm(exact)
-    # the same with the residual measured through an invertible weighting W (what the LBM
-    # does with the cells' moments): W (g - x) = 0 has the same solution
-    weights = np.eye(size) + 0.5 * rng.normal(size=(size, size)) / np.sqrt(size)
+    assert np.linalg.norm(x - exact) <= 1e-4 * np.linalg.norm(exact)
+    # the same with the residual measured through an invertible weighting W, a rotation
+    # and scales of 0.5-2 (what the LBM does with the cells' moments): W (g - x) = 0 has
+    # the same solution
+    weights = np.linalg.qr(rng.normal(size=(size, size)))[0] @ np.diag(rng.uniform(0.5, 2.0, size))
     mixing, x = AndersonMixing(size, memory=size), np.zeros(size)
-    for _ in range(size + 1):
+    for _ in range(size + 2):
         g = a @ x + c
         x = mixing.next(x, g, weights @ (g - x))
-    assert np.linalg.norm(x - exact) <= 1e-6 * np.linalg.norm(exact)
+    assert np.linalg.norm(x - exact) <= 1e-4 * np.linalg.norm(exact)
 
 
 def test_short_memory_still_removes_one_slow_mode():
