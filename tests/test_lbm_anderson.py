@@ -1,4 +1,4 @@
-"""Anderson mixing to the LBM steady state, and the kernel's OpenMP threads.
+"""Anderson mixing to the LBM steady state.
 
 The mixing is checked on linear maps whose fixed point is known, then on a bed against
 time stepping: the same permeability, in fewer steps, with the period-2 mode of half-way
@@ -118,16 +118,3 @@ def test_bad_steady_options_are_refused_before_the_run(options, match):
     solids = Solids(centres=np.zeros((1, 3)), radii=np.array([2e-6]))
     with pytest.raises(ValueError, match=match):
         solve_lbm(solids, (-5e-6,) * 3, (10e-6,) * 3, 1e-6, **{"wall": "bounce-back", **options})
-
-
-@pytest.mark.parametrize("fixed_loop_sizes", [True, False])
-def test_two_threads_compile_an_openmp_kernel(lbm_available, fixed_loop_sizes):
-    # lbmpy's LatticeBoltzmannStep drops optimization={"openmp": n} without a word; the
-    # kernel built for two threads must carry the OpenMP loop, the one for one must not
-    from reference.lbm.solver import _make_step
-
-    params = {"omega_even": 1.0, "omega_odd": 1.2, "force_0": 0.0, "force_1": 0.0, "force_2": 0.0}
-    codes = {n: _make_step((6, 6, 6), n, params, fixed_loop_sizes)[0]._lbmKernels[0].kernel.get_c_code()
-             for n in (1, 2)}
-    assert "#pragma omp parallel" in codes[2] and "num_threads(2)" in codes[2]
-    assert "#pragma omp" not in codes[1]

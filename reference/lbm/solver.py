@@ -239,7 +239,7 @@ def _lb_config(dim):
 
 
 @lru_cache(maxsize=None)
-def _free_size_kernel(dim, n_threads):
+def _free_size_kernel(dim, n_threads, vectorise=True):
     """The stream-collide kernel with loop sizes left free: compiled once per (dim,
     threads) and process for any box (about 1.6x slower than fixed sizes here)."""
     from lbmpy import LBMOptimisation
@@ -249,7 +249,7 @@ def _free_size_kernel(dim, n_threads):
     # the field names LatticeBoltzmannStep gives its PDF arrays (name "lbm")
     config = replace(config, field_name="lbm_pdfSrc", temporary_field_name="lbm_pdfTmp")
     return create_lb_function(lbm_config=config, lbm_optimisation=LBMOptimisation(),
-                              config=_kernel_config(n_threads))
+                              config=_kernel_config(n_threads, vectorise))
 
 
 @lru_cache(maxsize=None)
@@ -309,35 +309,51 @@ def _step_class():
     return _Step
 
 
-def _kernel_config(n_threads):
-    """pystencils' kernel configuration, OpenMP on with ``n_threads`` > 1.
+def _kernel_config(n_threads, vectorise=True):
+    """pystencils' kernel configuration: the CPU's vector instructions, OpenMP with
+    ``n_threads`` > 1.
 
-    Through ``CreateKernelConfig.cpu.openmp``: lbmpy 2.0's ``LatticeBoltzmannStep`` drops
-    an ``optimization={"openmp": n}`` without a word (only the keys of its own list pass),
-    so a kernel built that way runs on one thread whatever was asked (measured: 100 % CPU,
-    not 200 %, with two threads asked, until this was found)."""
-    from pystencils import CreateKernelConfig
+    The vector target is the most capable one pystencils finds on this CPU
+    (``Target.auto_cpu``, which reads the instruction sets with py-cpuinfo; none found:
+    scalar C).  Explicit vector code matters for the threads: the scalar kernel that
+    g++ vectorises itself lost speed inside an OpenMP region (the 15.1 bed's box at 16
+    voxels per d_p: 17.0 MLUPS on one thread, 14.6 on two), the AVX one gains (25.1 on one,
+    31.5-37.6 on two; at 24 voxels per d_p 25.0 and 42.5-43.8 against 25.2 scalar on
+    one: docs/2026-12-17-lbm.md, "Vector code").  The results are the same to the bit
+    (tests/test_lbm_anderson.py).  The inner loop runs along x, stride one in lbmpy's
+    structure-of-arrays layout (fzyx), which is what ``assume_inner_stride_one`` states.
+
+    OpenMP through ``CreateKernelConfig.cpu.openmp``: lbmpy 2.0's ``LatticeBoltzmannStep``
+    drops an ``optimization={"openmp": n}`` without a word (only the keys of its own list
+    pass), so a kernel built that way runs on one thread whatever was asked (measured: 100 %
+    CPU, not 200 %, with two threads asked, until this was found)."""
+    from pystencils import CreateKernelConfig, Target
 
     kernel_config = CreateKernelConfig()
+    target = Target.auto_cpu() if vectorise else Target.GenericCPU
+    if target.is_vector_cpu():
+        kernel_config.target = target
+        kernel_config.cpu.vectorize.enable = True
+        kernel_config.cpu.vectorize.assume_inner_stride_one = True
     if n_threads > 1:
         kernel_config.cpu.openmp.enable = True
         kernel_config.cpu.openmp.num_threads = int(n_threads)
     return kernel_config
 
 
-def _make_step(shape, n_threads, kernel_params, fixed_loop_sizes=True):
+def _make_step(shape, n_threads, kernel_params, fixed_loop_sizes=True, vectorise=True):
     LatticeBoltzmannStep = _step_class()
 
     config, omega_even = _lb_config(len(shape))
     if fixed_loop_sizes:
         # compiled per box shape (C++ compile ~10 s, cached on disk by pystencils)
         step = LatticeBoltzmannStep(domain_size=tuple(shape), periodicity=True,
-                                    lbm_config=config, config=_kernel_config(n_threads),
+                                    lbm_config=config, config=_kernel_config(n_threads, vectorise),
                                     kernel_params=kernel_params)
     else:
         step = LatticeBoltzmannStep(domain_size=tuple(shape), periodicity=True,
-                                    lbm_kernel=_free_size_kernel(len(shape), n_threads),
-                                    lbm_config=config, config=_kernel_config(n_threads),
+                                    lbm_kernel=_free_size_kernel(len(shape), n_threads, vectorise),
+                                    lbm_config=config, config=_kernel_config(n_threads, vectorise),
                                     fixed_loop_sizes=False, kernel_params=kernel_params)
     return step, omega_even
 
@@ -375,15 +391,37 @@ def _anderson_steady(step, dh, fluid, stencil, flow_axis, force_lu, tolerance, m
     Returns (steps, loop seconds, stride, the relative range of Q over the last half,
     history, the last residual relative to the first stride's).
     """
+    # The state is (19, fluid cells), each row gathered from its direction's block of the
+    # PDF array with flat indices: lbmpy stores the PDFs as structure of arrays (fzyx: x
+    # fastest, each direction a block; with a vector target the x lines are padded for
+    # alignment), so a boolean mask over the cells, which gathers a cell's 19 values from
+    # 19 blocks at once, cost 0.9 s to read and 2.7 s to write back per stride on the 15.1
+    # bed at 24 voxels per d_p, against 0.5 s and 0.2 s this way (and ~5 s of lattice
+    # steps per stride).  The array is fetched per stride: a step swaps the source and
+    # temporary arrays behind the name.
+    def planes():
+        array = dh.cpu_arrays[step.pdf_array_name]
+        item, strides, extent = array.itemsize, array.strides, array.shape
+        if not (strides[0] == item and all(strides[k + 1] >= extent[k] * strides[k] for k in range(dim))):
+            raise RuntimeError(f"lbmpy's PDF array (shape {extent}, strides {strides}) is not in the fzyx "
+                               f"layout the mixing reads")
+        # (only the cells' own places are read and written through it)
+        return np.lib.stride_tricks.as_strided(array, shape=(extent[-1], strides[-1] // item),
+                                               strides=(strides[-1], item))
+
+    dim = len(shape)
     ghosts = dh.ghost_layers_of_field(step.pdf_array_name)
-    interior = tuple(slice(ghosts, -ghosts) for _ in shape)
+    first_array = dh.cpu_arrays[step.pdf_array_name]
+    strides = np.array(first_array.strides[:-1]) // first_array.itemsize
+    where = np.nonzero(fluid)
+    cells = np.sort(sum((where[k] + ghosts) * strides[k] for k in range(dim)))
+    n_fluid = cells.size
 
     def pdfs():
-        return dh.cpu_arrays[step.pdf_array_name][interior]
+        return np.take(planes(), cells, axis=1)
 
     axis_velocities = stencil[:, flow_axis]
-    n_fluid = int(np.count_nonzero(fluid))
-    x = pdfs()[fluid].ravel()
+    x = pdfs().ravel()
     # the hydrodynamic moments (density, momentum) of the residual, which the mixing minimises
     moments = np.column_stack([np.ones(len(stencil)), stencil])
     mixing = AndersonMixing(x.size, memory, residual_size=n_fluid * moments.shape[1])
@@ -396,10 +434,10 @@ def _anderson_steady(step, dh, fluid, stencil, flow_axis, force_lu, tolerance, m
             step.run(stride)
             loop_time += time.perf_counter() - t0
             steps += stride
-            g = pdfs()[fluid].ravel()
+            g = pdfs().ravel()
             if not np.all(np.isfinite(g)):
                 raise LBMUnstable(f"non-finite PDFs after {steps} steps")
-            flow = float((g.reshape(n_fluid, -1) @ axis_velocities).sum()) - 0.5 * force_lu[flow_axis] * n_fluid
+            flow = float((axis_velocities @ g.reshape(-1, n_fluid)).sum()) - 0.5 * force_lu[flow_axis] * n_fluid
             history.steps.append(steps)
             history.flows.append(flow)
             late = np.asarray(history.flows)[np.asarray(history.steps) >= steps / 2.0]
@@ -417,9 +455,8 @@ def _anderson_steady(step, dh, fluid, stencil, flow_axis, force_lu, tolerance, m
             if steps >= max_steps:
                 raise LBMNotSteady(f"Anderson: flow rate still moving by {spread:.2e} over the last half of the run "
                                    f"after {steps} steps (tolerance {tolerance:g}); raise max_steps")
-            x = mixing.next(x, g, (change.reshape(n_fluid, -1) @ moments).ravel())
-            view = pdfs()
-            view[fluid] = x.reshape(n_fluid, -1)
+            x = mixing.next(x, g, (moments.T @ change.reshape(-1, n_fluid)).ravel())
+            planes()[:, cells] = x.reshape(-1, n_fluid)
     finally:
         if bar is not None:
             bar.close()

@@ -62,6 +62,19 @@ def _lbm():
     return reference.lbm
 
 
+def _threads() -> int:
+    """OpenMP threads of the lattice kernel: the numba threads this run was given, so that the
+    LBM shares the cores as the SPH does (a campaign gives each of its parallel runs one,
+    ``python -m validation run`` one run all of them).  With the kernel's vector code two
+    threads run the 15.1 bed's box at 24 voxels per d_p 1.7 x faster than one
+    (reference.lbm.solver._kernel_config); the PDFs are the same to the bit
+    (tests/test_lbm_kernel.py), so the thread count is recorded (lbm_threads) but is not
+    part of what a result depends on."""
+    import numba
+
+    return int(numba.get_num_threads())
+
+
 def _solver_record(result: Any) -> dict[str, Any]:
     return {"iterations": int(result.steps), "steps": int(result.steps), "mlups": float(result.mlups),
             "voxel_porosity": float(result.voxel_porosity), "max_lattice_velocity": float(result.max_lattice_velocity),
@@ -96,7 +109,7 @@ def _array_record(result: Any, quantity: str) -> dict[str, Any]:
 def _sphere_array(case: SphereArray, resolution: float) -> dict[str, Any]:
     result = _lbm().lbm_sphere_array(case.solid_fraction, resolution, viscosity=case.viscosity,
                                      cell_length=case.cell_length, positions=ARRAY_LATTICE_POSITIONS,
-                                     progress=show_progress())
+                                     progress=show_progress(), n_threads=_threads())
     save_fields(result.lbm, "lbm-sphere-array")
     scale = case.superficial_velocity / result.superficial_velocity
     return {**_array_record(result, "K"), "superficial_velocity": case.superficial_velocity,
@@ -108,7 +121,7 @@ def _sphere_array(case: SphereArray, resolution: float) -> dict[str, Any]:
 def _cylinder_array(case: CylinderArray, resolution: float) -> dict[str, Any]:
     result = _lbm().lbm_cylinder_array(case.solid_fraction, resolution, viscosity=case.viscosity,
                                        cell_length=case.cell_length, positions=ARRAY_LATTICE_POSITIONS,
-                                       progress=show_progress())
+                                       progress=show_progress(), n_threads=_threads())
     save_fields(result.lbm, "lbm-cylinder-array")
     scale = case.superficial_velocity / result.superficial_velocity
     return {**_array_record(result, "F_over_mu_U"), "superficial_velocity": case.superficial_velocity,
@@ -126,19 +139,20 @@ def _channel_record(result: Any, name: str) -> dict[str, Any]:
 def _plane_poiseuille(case: PlanePoiseuille, resolution: float) -> dict[str, Any]:
     case.require_steady("lbm")
     result = _lbm().lbm_plane_channel(case.channel_height, int(round(resolution)), viscosity=case.viscosity,
-                                      body_force_density=case.density * case.body_force, progress=show_progress())
+                                      body_force_density=case.density * case.body_force, progress=show_progress(),
+                                      n_threads=_threads())
     return _channel_record(result, "lbm-plane-poiseuille")
 
 
 def _duct(case: RectangularDuct, resolution: float) -> dict[str, Any]:
     result = _lbm().lbm_duct(case.width / 2.0, case.height / 2.0, int(round(resolution)), viscosity=case.viscosity,
-                             body_force_density=case.pressure_gradient, progress=show_progress())
+                             body_force_density=case.pressure_gradient, progress=show_progress(), n_threads=_threads())
     return _channel_record(result, "lbm-duct")
 
 
 def _pipe(case: Pipe, resolution: float) -> dict[str, Any]:
     result = _lbm().lbm_pipe(case.diameter / 2.0, int(round(resolution)), viscosity=case.viscosity,
-                             body_force_density=case.pressure_gradient, progress=show_progress())
+                             body_force_density=case.pressure_gradient, progress=show_progress(), n_threads=_threads())
     return _channel_record(result, "lbm-pipe")
 
 
@@ -147,7 +161,8 @@ def _packed_bed(case: PackedBed, resolution: float) -> dict[str, Any]:
     dp = packing.mean_particle_diameter
     porosity = packing.porosity()
     result = _lbm().lbm_packed_tube(0.5 * packing.tube_diameter, packing.length, packing.centres, packing.radii,
-                                    resolution, viscosity=case.viscosity, wall="bounce-back", progress=show_progress())
+                                    resolution, viscosity=case.viscosity, wall="bounce-back", progress=show_progress(),
+                                    n_threads=_threads())
     save_fields(result.lbm, "lbm-packed-bed")
     k = float(result.permeability)
     wall_eps, eps_profile = radial_porosity_profile(packing, bin_width=dp / 10.0)
@@ -196,7 +211,8 @@ RANDOM_ARRAY_WALL = "bounce-back"
 def _random_array(case: RandomArray, resolution: float) -> dict[str, Any]:
     packing = case_periodic_packing(case)
     result = _lbm().lbm_random_array(packing.centres, packing.particle_diameter, packing.box_length, resolution,
-                                     viscosity=case.viscosity, wall=RANDOM_ARRAY_WALL, progress=show_progress())
+                                     viscosity=case.viscosity, wall=RANDOM_ARRAY_WALL, progress=show_progress(),
+                                     n_threads=_threads())
     save_fields(result.lbm, "lbm-random-array")
     k = float(result.permeability)
     return {"permeability": k, "K": float(result.K), "porosity": float(packing.porosity),

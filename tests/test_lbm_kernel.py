@@ -1,0 +1,61 @@
+"""The LBM stream-collide kernel as compiled: OpenMP threads and the CPU's vector code.
+
+Both change how the kernel runs, not what it computes: a vectorised kernel on two
+threads must give the scalar one-thread kernel's PDFs to the bit (the same operations in
+the same order per cell), on boxes whose x lines are not a whole number of vector lanes
+(docs/2026-12-17-lbm.md, "Vector code").
+"""
+
+import numpy as np
+import pytest
+
+PARAMS = {"omega_even": 1.5, "omega_odd": 1.2, "force_0": 0.0, "force_1": 3e-5, "force_2": 1e-4}
+
+
+def _code(step):
+    return step._lbmKernels[0].kernel.get_c_code()
+
+
+@pytest.mark.parametrize("fixed_loop_sizes", [True, False])
+def test_two_threads_compile_an_openmp_kernel(lbm_available, fixed_loop_sizes):
+    # lbmpy's LatticeBoltzmannStep drops optimization={"openmp": n} without a word; the
+    # kernel built for two threads must carry the OpenMP loop, the one for one must not
+    from reference.lbm.solver import _make_step
+
+    codes = {n: _code(_make_step((6, 6, 6), n, PARAMS, fixed_loop_sizes)[0]) for n in (1, 2)}
+    assert "#pragma omp parallel" in codes[2] and "num_threads(2)" in codes[2]
+    assert "#pragma omp" not in codes[1]
+
+
+def test_the_kernel_is_vectorised_where_the_cpu_has_vector_instructions(lbm_available):
+    from pystencils import Target
+
+    from reference.lbm.solver import _make_step
+
+    vector = _code(_make_step((9, 7, 5), 1, PARAMS)[0])
+    scalar = _code(_make_step((9, 7, 5), 1, PARAMS, vectorise=False)[0])
+    if Target.auto_cpu().is_vector_cpu():
+        assert vector != scalar and ("_mm" in vector or "vld1q" in vector or "sv" in vector)
+    else:
+        assert vector == scalar
+    assert "_mm" not in scalar
+
+
+@pytest.mark.parametrize("shape", [(13, 7, 9), (31, 17, 5), (8, 8, 8)])
+@pytest.mark.parametrize("fixed_loop_sizes", [True, False])
+def test_vector_code_on_two_threads_gives_the_scalar_pdfs_to_the_bit(lbm_available, shape, fixed_loop_sizes):
+    from reference.lbm.solver import _make_step
+
+    rng = np.random.default_rng(sum(shape))
+    start = 1e-3 * rng.standard_normal(tuple(n + 2 for n in shape) + (19,))  # ghost layer of one
+    pdfs = {}
+    for threads, vectorise in [(1, False), (2, True), (1, True)]:
+        step = _make_step(shape, threads, PARAMS, fixed_loop_sizes, vectorise=vectorise)[0]
+        name = step.pdf_array_name
+        step.data_handling.cpu_arrays[name][...] = start
+        step.run(7)  # odd: ends in the other of the two arrays
+        pdfs[threads, vectorise] = step.data_handling.cpu_arrays[name][1:-1, 1:-1, 1:-1].copy()
+    reference = pdfs[1, False]
+    assert np.abs(reference - start[1:-1, 1:-1, 1:-1]).max() > 1e-4  # the steps did move the PDFs
+    for key, value in pdfs.items():
+        np.testing.assert_array_equal(value, reference, err_msg=f"threads, vectorised = {key}")
