@@ -29,6 +29,7 @@ kernel's threads").
 """
 
 import argparse
+import itertools
 import os
 import subprocess
 import sys
@@ -64,12 +65,12 @@ def bed_box(diameter_ratio, voxels_per_dp):
     return [across, across, nz]
 
 
-def _time_steps(shape, threads, steps):
+def _time_steps(shape, threads, steps, vectorise=True):
     from reference.lbm.solver import _make_step
 
     params = {"omega_even": 1.0, "omega_odd": 1.0 / (0.5 + 0.1875 / 0.5)}
     params.update({f"force_{k}": (1e-6 if k == 0 else 0.0) for k in range(3)})
-    step, _ = _make_step(tuple(shape), threads, params)
+    step, _ = _make_step(tuple(shape), threads, params, vectorise=vectorise)
     step.run(2)  # compile and warm up
     start = time.perf_counter()
     step.run(steps)
@@ -85,10 +86,13 @@ def main():
     parser.add_argument("--steady-steps", type=int, default=4000)
     parser.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     parser.add_argument("--steps", type=int, default=100)
+    parser.add_argument("--code", nargs="+", choices=["vector", "scalar"], default=["vector", "scalar"],
+                        help="the kernel's code: the CPU's vector instructions (the solver's) or scalar C")
     parser.add_argument("--child", type=int, default=None, help=argparse.SUPPRESS)
+    parser.add_argument("--child-code", default="vector", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.child is not None:
-        print(_time_steps(args.shape, args.child, args.steps))
+        print(_time_steps(args.shape, args.child, args.steps, vectorise=args.child_code == "vector"))
         return
     from reference.lbm import bytes_per_cell, memory_estimate
 
@@ -100,13 +104,13 @@ def main():
           f"cell held, {memory_estimate(args.shape) / 1e9:.3f} GB estimated")
     print(f"numpy copy bandwidth {bandwidth / 1e9:.1f} GB/s -> bound "
           f"{bound:.1f} MLUPS at {BYTES_PER_UPDATE} B per cell update")
-    for threads in args.threads:
+    for threads, code in itertools.product(args.threads, args.code):
         env = dict(os.environ, OMP_NUM_THREADS=str(threads))
         out = subprocess.run([sys.executable, __file__, "--shape", *map(str, args.shape),
-                              "--steps", str(args.steps), "--child", str(threads)],
+                              "--steps", str(args.steps), "--child", str(threads), "--child-code", code],
                              env=env, capture_output=True, text=True, check=True)
         mlups = float(out.stdout.strip().splitlines()[-1])
-        print(f"{threads} thread(s): {mlups:.1f} MLUPS = {mlups / bound:.0%} of the bound "
+        print(f"{threads} thread(s), {code} code: {mlups:.1f} MLUPS = {mlups / bound:.0%} of the bound "
               f"({mlups * BYTES_PER_UPDATE / 1e3:.1f} GB/s moved); {args.steady_steps} steps: "
               f"{np.prod(args.shape) * args.steady_steps / mlups / 1e6 / 60:.1f} min")
 

@@ -6,6 +6,8 @@ the same order per cell), on boxes whose x lines are not a whole number of vecto
 (docs/2026-12-17-lbm.md, "Vector code").
 """
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -59,3 +61,27 @@ def test_vector_code_on_two_threads_gives_the_scalar_pdfs_to_the_bit(lbm_availab
     assert np.abs(reference - start[1:-1, 1:-1, 1:-1]).max() > 1e-4  # the steps did move the PDFs
     for key, value in pdfs.items():
         np.testing.assert_array_equal(value, reference, err_msg=f"threads, vectorised = {key}")
+
+
+def test_a_bed_on_two_threads_without_the_lateral_copy_is_the_bed_on_one_with_it(lbm_available, monkeypatch):
+    # Two threads run the stream-collide and the walls' kernels, and the periodic copy is
+    # skipped across the tube's solid faces (reference.lbm.solver.periodic_axes); none of
+    # it may change a PDF of a fluid cell, so the example bed's permeability, after the
+    # same number of Anderson strides, is the same to the bit.
+    import reference.lbm.solver as solver
+    from reference.lbm import lbm_packed_tube
+    from validation.beds.packing import packing_from_csv
+
+    packing = packing_from_csv(Path(__file__).parent.parent / "examples" / "bed-dp5.2.csv")
+
+    def bed(threads):
+        return lbm_packed_tube(0.5 * packing.tube_diameter, packing.length, packing.centres, packing.radii, 6,
+                               wall="bounce-back", n_threads=threads).lbm
+
+    fast = bed(2)
+    with monkeypatch.context() as patch:
+        patch.setattr(solver, "periodic_axes", lambda solid: (True,) * solid.ndim)
+        full = bed(1)
+    assert solver.periodic_axes(fast.solid) == (False, False, True)  # the tube's box: along its axis only
+    assert (fast.steps, fast.n_threads, full.n_threads) == (full.steps, 2, 1)
+    assert fast.permeability == full.permeability

@@ -110,7 +110,7 @@ QUANTITIES: dict[str, Quantity] = {
     "lattice_reynolds_number": _Q("1", "largest speed x voxel hydraulic diameter / lattice viscosity"),
     "mass_drift": _Q("1", "relative change of the fluid mass over the run"),
     "steady_change": _Q("1", "relative change of the flow rate over the last steady-state check "
-                             "(Anderson-mixed LBM: its range over the last half of the run)"),
+                             "(Anderson-mixed LBM: its range over the last quarter of the run)"),
     "lbm_wall": _Q("", "no-slip rule at the walls: bouzidi (interpolated) or bounce-back (half-way)"),
     "lbm_omega_even": _Q("1", "even (viscous) TRT relaxation rate of the run, nu_lu = (1/omega - 1/2) / 3"),
     "lbm_step_alternation": _Q("1", "relative flow-rate difference of the last two steps (the period-2 mode left)"),

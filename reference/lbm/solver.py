@@ -21,6 +21,7 @@ clang++ at first use and caches them in the user's cache directory).
 import math
 import shutil
 import time
+import warnings
 from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
@@ -150,7 +151,7 @@ class LBMResult:
     tolerance where there is none; ~1e-8 after Anderson mixing, which removes the mode).
     ``steady_solver`` says how the steady state was reached; with "anderson",
     ``check_interval`` is the stride, ``steady_change`` the range of the flow rate over the
-    last half of the run (relative), ``flow_history`` has one entry per stride and
+    last quarter of the run (relative), ``flow_history`` has one entry per stride and
     ``fixed_point_residual`` is the last stride's change of the fluid PDFs relative to the
     first's (NaN when time-stepped).
     """
@@ -341,17 +342,55 @@ def _kernel_config(n_threads, vectorise=True):
     return kernel_config
 
 
-def _make_step(shape, n_threads, kernel_params, fixed_loop_sizes=True, vectorise=True):
+def _set_boundary(step, boundary, mask, n_threads):
+    """Put the walls' kernel on the cells ``mask`` selects, on ``n_threads`` OpenMP threads.
+
+    lbmpy 2.0's ``LatticeBoltzmannStep`` hands its boundary handling ``config.cpu_openmp``,
+    an init-only field of pystencils 2.0's configuration that reads None afterwards, so
+    the walls' kernel (a loop over the boundary links) is built for one thread whatever
+    the step's own kernel has.  On a bed it is as long as the stream-collide kernel (the
+    15.1 bed at 16 voxels per d_p, two threads: 36.8 ms of a 86.4 ms step), so its
+    OpenMP setting is made here, before the kernel is built, through the legacy option
+    that the boundary handling passes on (``cpu_openmp``, deprecated in pystencils 2.0,
+    hence the warning filter)."""
+    handling = step.boundary_handling
+    if not hasattr(handling, "_openmp"):
+        raise RuntimeError("lbmpy's boundary handling has no _openmp setting (lbmpy changed): "
+                           "reference.lbm.solver._set_boundary needs a look")
+    handling._openmp = int(n_threads) if n_threads > 1 else False
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=".*cpu_openmp.*")
+        handling.set_boundary(boundary, mask_callback=mask)
+
+
+def periodic_axes(solid):
+    """Per axis of the box, whether the lattice needs its periodic copy along it.
+
+    The box is periodic along every axis, but along one whose two boundary layers of
+    cells are entirely solid (a tube's box across its axis, with a solid layer each side)
+    no fluid cell reads across the faces, so the copy of the ghost layers there would only
+    move PDFs of solid cells: skipped.  The copies across the faces are strided slabs of
+    all 19 PDFs; on the 15.1 bed at 16 voxels per d_p they took 10.9 ms of a 75 ms step.
+
+    >>> solid = np.zeros((4, 5, 6), dtype=bool); solid[0] = solid[-1] = True
+    >>> periodic_axes(solid)
+    (False, True, True)
+    """
+    solid = np.asarray(solid, dtype=bool)
+    return tuple(not (solid.take(0, axis=a).all() and solid.take(-1, axis=a).all()) for a in range(solid.ndim))
+
+
+def _make_step(shape, n_threads, kernel_params, fixed_loop_sizes=True, vectorise=True, periodicity=True):
     LatticeBoltzmannStep = _step_class()
 
     config, omega_even = _lb_config(len(shape))
     if fixed_loop_sizes:
         # compiled per box shape (C++ compile ~10 s, cached on disk by pystencils)
-        step = LatticeBoltzmannStep(domain_size=tuple(shape), periodicity=True,
+        step = LatticeBoltzmannStep(domain_size=tuple(shape), periodicity=periodicity,
                                     lbm_config=config, config=_kernel_config(n_threads, vectorise),
                                     kernel_params=kernel_params)
     else:
-        step = LatticeBoltzmannStep(domain_size=tuple(shape), periodicity=True,
+        step = LatticeBoltzmannStep(domain_size=tuple(shape), periodicity=periodicity,
                                     lbm_kernel=_free_size_kernel(len(shape), n_threads, vectorise),
                                     lbm_config=config, config=_kernel_config(n_threads, vectorise),
                                     fixed_loop_sizes=False, kernel_params=kernel_params)
@@ -367,6 +406,16 @@ class _History:
 #: Fewest strides an Anderson run takes before it may count as steady
 ANDERSON_MIN_STRIDES = 6
 
+#: The last part of an Anderson run, as a fraction of its steps, over which the flow rate
+#: must stay within the tolerance.  Measured on eight runs (the seed beds 5.2, 5.8, 6.6, 7.5
+#: and 15.1 at 8 voxels per d_p, 15.1 at 12, 16 and 24), each against its own value after
+#: the half-run test (Q within 1e-6 over the last half), which was ~1e-8 of its limit by
+#: then: stopping on the last quarter took 2/3 of the steps (15.1 at 24: 2625 against
+#: 3927) with Q at most 1.3e-7 from that value; the last fifth 4.2e-7 (15.1 at 12), the
+#: last three strides 1.1e-5 (15.1 at 16; docs/2026-12-17-lbm.md, "Vector code, walls on
+#: two threads, a shorter stopping window").
+ANDERSON_WINDOW = 0.25
+
 
 def _anderson_steady(step, dh, fluid, stencil, flow_axis, force_lu, tolerance, max_steps, memory, stride,
                      progress, shape):
@@ -379,16 +428,17 @@ def _anderson_steady(step, dh, fluid, stencil, flow_axis, force_lu, tolerance, m
     removes, instead of a direction in which G is the identity.
 
     Steady when the flow rate Q of the images stayed within ``tolerance`` (relative) over
-    the last half of the run, after at least ANDERSON_MIN_STRIDES strides. Not the
+    the last ANDERSON_WINDOW (a quarter) of the run, after at least ANDERSON_MIN_STRIDES
+    strides. Not the
     residual |G(x) - x| of the PDFs: it is dominated by modes that do not move Q, and fell
     slowly at fine lattices (D/d_p = 15.1, 24 voxels per d_p: 1.3e-3 of the first after
     777 steps, 6.3e-4 after 1050), while on the 8-voxel bed Q was within 1e-6 of its
     limit once the residual was 1e-3. Not the change over the last few strides either:
     the mixed Q wanders in slow waves (15.1 at 16 voxels: from -1.1e-5 to +7e-6 of its
-    final value over 400 steps), and a wave's crest changes by 1e-8 per stride. Over half
-    the run, as in the time-stepped test's log-time view, a wave must have died out
-    (docs/2026-12-17-lbm.md, "Steady state by Anderson mixing").
-    Returns (steps, loop seconds, stride, the relative range of Q over the last half,
+    final value over 400 steps), and a wave's crest changes by 1e-8 per stride. Over a
+    fixed fraction of the run, as in the time-stepped test's log-time view, a wave must
+    have died out (docs/2026-12-17-lbm.md, "Steady state by Anderson mixing").
+    Returns (steps, loop seconds, stride, the relative range of Q over the window,
     history, the last residual relative to the first stride's).
     """
     # The state is (19, fluid cells), each row gathered from its direction's block of the
@@ -440,7 +490,7 @@ def _anderson_steady(step, dh, fluid, stencil, flow_axis, force_lu, tolerance, m
             flow = float((axis_velocities @ g.reshape(-1, n_fluid)).sum()) - 0.5 * force_lu[flow_axis] * n_fluid
             history.steps.append(steps)
             history.flows.append(flow)
-            late = np.asarray(history.flows)[np.asarray(history.steps) >= steps / 2.0]
+            late = np.asarray(history.flows)[np.asarray(history.steps) >= (1.0 - ANDERSON_WINDOW) * steps]
             spread = float(np.ptp(late) / abs(flow)) if flow else math.inf
             # one stride's change of the PDFs, formed once for its norm and its moments
             change = g - x
@@ -453,7 +503,7 @@ def _anderson_steady(step, dh, fluid, stencil, flow_axis, force_lu, tolerance, m
             if len(history.flows) >= ANDERSON_MIN_STRIDES and spread < tolerance:
                 return steps, loop_time, stride, spread, history, relative
             if steps >= max_steps:
-                raise LBMNotSteady(f"Anderson: flow rate still moving by {spread:.2e} over the last half of the run "
+                raise LBMNotSteady(f"Anderson: flow rate still moving by {spread:.2e} over the last quarter of the run "
                                    f"after {steps} steps (tolerance {tolerance:g}); raise max_steps")
             x = mixing.next(x, g, (moments.T @ change.reshape(-1, n_fluid)).ravel())
             planes()[:, cells] = x.reshape(-1, n_fluid)
@@ -567,11 +617,11 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         steady.AndersonMixing`) of ``anderson_stride`` steps at a time, with
         ``anderson_memory`` earlier strides mixed in, the residual measured on the
         density and momentum of the cells; steady when the flow rate stayed within
-        ``tolerance`` over the last half of the run.  With half-way walls only
-        (``wall="bounce-back"``, which conserve mass exactly: the mixing cannot see
-        the total mass, so a wall that leaks it drifts).  Measured on the seed beds,
-        8 voxels per d_p, one thread, against time stepping: see
-        ``docs/2026-12-17-lbm.md``, "Steady state by Anderson mixing".  It also
+        ``tolerance`` over the last quarter of the run (``ANDERSON_WINDOW``).  With
+        half-way walls only (``wall="bounce-back"``, which conserve mass exactly: the
+        mixing cannot see the total mass, so a wall that leaks it drifts).  Measured on
+        the seed beds against time stepping: see ``docs/2026-12-17-lbm.md``, "Steady
+        state by Anderson mixing".  It also
         removes the period-2 mode (the result's ``step_alternation`` ~1e-8), whose mean
         the time-stepped result reads.
     anderson_memory : int
@@ -664,7 +714,8 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
     kernel_params = {"omega_even": omega_even, "omega_odd": omega_odd}
     for k in range(dim):
         kernel_params[f"force_{k}"] = g_lu if k == flow_axis else 0.0
-    step, omega_symbol = _make_step(shape, n_threads, kernel_params, fixed_loop_sizes)
+    step, omega_symbol = _make_step(shape, n_threads, kernel_params, fixed_loop_sizes,
+                                    periodicity=periodic_axes(inner_solid))
 
     from lbmpy.boundaries import NoSlip, NoSlipLinearBouzidi, QuadraticBounceBack
 
@@ -701,7 +752,7 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
                                f"{ghosted_solid.shape}")
         return ghosted_solid
 
-    step.boundary_handling.set_boundary(boundary, mask_callback=mask)
+    _set_boundary(step, boundary, mask, n_threads)
     dh = step.data_handling
 
     stencil = np.array(step.method.stencil, dtype=float)
