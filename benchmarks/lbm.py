@@ -17,15 +17,21 @@ OMP_NUM_THREADS applies.
 ``--bed 15.1 24`` takes the box of the seed's bed at that D/d_p, 24 voxels per d_p and the
 case's default length (2.2 d_p), as :func:`reference.lbm.lbm_packed_tube` builds it (the tube
 plus one solid layer each side), and prints the projected time to steady state at
-``--steady-steps`` steps (default 4000; the bed runs of docs/2026-12-17-lbm.md took
-1100-3500 steps at 8 voxels per d_p and up to 7800 at 16).
+``--steady-steps`` steps (default 4000; the time-stepped bed runs of docs/2026-12-17-lbm.md
+took 1100-3500 steps at 8 voxels per d_p and up to 7800 at 16, the Anderson-mixed ones
+357-861 at 8 and 2625 for D/d_p = 15.1 at 24).
+
+``--code vector scalar`` (default both) times the kernel in the CPU's vector instructions,
+as the solver compiles it, and in scalar C.
 
 Measured 2026-12-17 (2-core machine shared with other jobs, gcc 12, lbmpy 2.0):
-see ``docs/2026-12-17-lbm.md``.  Measured 2026-12-18, quiet, ``--bed 15.1 16 --threads 1 2 1
-2 --steps 40`` (2.07 M cells): 18.3 / 19.4 MLUPS on one thread, 12.8 / 15.1 on two, against
-a bound of 89 MLUPS (copy bandwidth 27.2 GB/s).  Before that date every "two threads" here
-was one: lbmpy 2.0 dropped ``optimization={"openmp": n}`` (docs/2026-12-17-lbm.md, "The
-kernel's threads").
+see ``docs/2026-12-17-lbm.md``.  Measured 2026-12-18, quiet, ``--bed 15.1 24 --threads 1 2
+--steps 30`` (7.10 M cells, bound 100 MLUPS from 30.4 GB/s): vector code 26.3 MLUPS on one
+thread, 44.5 on two; scalar 26.2 and 16.0 (g++ vectorises the scalar kernel itself, but
+not inside an OpenMP region).  ``--bed 15.1 16 --steps 40`` (2.07 M cells): vector 27.2 /
+41.3, scalar 21.2 / 17.4.  Before 2026-12-18 every "two threads" here was one: lbmpy 2.0
+dropped ``optimization={"openmp": n}`` (docs/2026-12-17-lbm.md, "The kernel's threads" and
+"Vector code, walls on two threads, a shorter stopping window").
 """
 
 import argparse

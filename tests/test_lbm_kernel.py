@@ -36,8 +36,11 @@ def test_the_kernel_is_vectorised_where_the_cpu_has_vector_instructions(lbm_avai
 
     vector = _code(_make_step((9, 7, 5), 1, PARAMS)[0])
     scalar = _code(_make_step((9, 7, 5), 1, PARAMS, vectorise=False)[0])
-    if Target.auto_cpu().is_vector_cpu():
-        assert vector != scalar and ("_mm" in vector or "vld1q" in vector or "sv" in vector)
+    target = Target.auto_cpu()
+    if target.is_vector_cpu():
+        assert vector != scalar
+        if target.name.startswith("X86"):
+            assert "_mm" in vector  # the SSE / AVX intrinsics
     else:
         assert vector == scalar
     assert "_mm" not in scalar

@@ -429,9 +429,8 @@ def _anderson_steady(step, dh, fluid, stencil, flow_axis, force_lu, tolerance, m
 
     Steady when the flow rate Q of the images stayed within ``tolerance`` (relative) over
     the last ANDERSON_WINDOW (a quarter) of the run, after at least ANDERSON_MIN_STRIDES
-    strides. Not the
-    residual |G(x) - x| of the PDFs: it is dominated by modes that do not move Q, and fell
-    slowly at fine lattices (D/d_p = 15.1, 24 voxels per d_p: 1.3e-3 of the first after
+    strides. Not the residual |G(x) - x| of the PDFs: it is dominated by modes that do not
+    move Q, and fell slowly at fine lattices (D/d_p = 15.1, 24 voxels per d_p: 1.3e-3 of the first after
     777 steps, 6.3e-4 after 1050), while on the 8-voxel bed Q was within 1e-6 of its
     limit once the residual was 1e-3. Not the change over the last few strides either:
     the mixed Q wanders in slow waves (15.1 at 16 voxels: from -1.1e-5 to +7e-6 of its
@@ -593,11 +592,12 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
     max_steps : int
         Cap; :class:`LBMNotSteady` when reached before steady state.
     n_threads : int
-        OpenMP threads of the stream-collide kernel (pystencils
-        ``CreateKernelConfig.cpu.openmp``); default 1, so that runs in parallel workers
-        do not oversubscribe the cores, and because on the 2-core machine two threads
-        were slower than one (the 15.1 bed's box at 16 voxels per d_p: 12.8-15.1 MLUPS
-        against 18.3-19.4, ``benchmarks/lbm.py --bed 15.1 16``).
+        OpenMP threads of the stream-collide and walls' kernels (pystencils
+        ``CreateKernelConfig.cpu.openmp``; :func:`_set_boundary`); default 1, so that
+        runs in parallel workers do not oversubscribe the cores (the harness passes the
+        run's numba threads).  With the vector code two threads ran the 15.1 bed's box
+        at 24 voxels per d_p at 44.5 MLUPS against 26.3 on one (``benchmarks/lbm.py
+        --bed 15.1 24``); the PDFs do not depend on it.
     max_memory_bytes : float
         Refuse (ValueError) boxes whose :func:`memory_estimate` exceeds this
         (default 16e9 bytes); raise it to run larger boxes.
@@ -621,9 +621,8 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         half-way walls only (``wall="bounce-back"``, which conserve mass exactly: the
         mixing cannot see the total mass, so a wall that leaks it drifts).  Measured on
         the seed beds against time stepping: see ``docs/2026-12-17-lbm.md``, "Steady
-        state by Anderson mixing".  It also
-        removes the period-2 mode (the result's ``step_alternation`` ~1e-8), whose mean
-        the time-stepped result reads.
+        state by Anderson mixing".  It also removes the period-2 mode (the result's
+        ``step_alternation`` ~1e-8), whose mean the time-stepped result reads.
     anderson_memory : int
         Earlier strides mixed in (>= 1); each costs two copies of the fluid PDFs.
     anderson_stride : int or None
