@@ -775,7 +775,8 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         # The mean of two successive steps.  A packed tube with half-way walls carries a
         # period-2 mode that does not decay: the flow rate alternates between two steady
         # values, 0.19 % apart at D/d_p = 5.2, 8 voxels per d_p, omega 1.5 (0.58 % at
-        # omega 1, 1.1 % at 0.7), in a pattern alternating cell by cell along the tube.
+        # omega 1, 1.1 % at 0.7), carried by the fluid cells of one-cell gaps (solid on both
+        # sides along an axis): 16 % of the fluid cells, 99.8 % of the net alternation.
         # Their mean is the same at omega 0.7-1.6 to 3e-6, where the value after an even
         # number of steps moved by 0.5 %: this was the beds' omega dependence
         # (docs/2026-12-17-lbm.md, "A period-2 mode").  The arrays and channels show none.
