@@ -316,12 +316,12 @@ def _kernel_config(n_threads, vectorise=True):
 
     The vector target is the most capable one pystencils finds on this CPU
     (``Target.auto_cpu``, which reads the instruction sets with py-cpuinfo; none found:
-    scalar C).  Explicit vector code matters for the threads: the scalar kernel that
-    g++ vectorises itself lost speed inside an OpenMP region (the 15.1 bed's box at 16
-    voxels per d_p: 17.0 MLUPS on one thread, 14.6 on two), the AVX one gains (25.1 on one,
-    31.5-37.6 on two; at 24 voxels per d_p 25.0 and 42.5-43.8 against 25.2 scalar on
-    one: docs/2026-12-17-lbm.md, "Vector code").  The results are the same to the bit
-    (tests/test_lbm_anderson.py).  The inner loop runs along x, stride one in lbmpy's
+    scalar C).  Explicit vector code matters for the threads: g++ vectorises the scalar
+    kernel itself, but not inside an OpenMP region, so two threads lost speed (the 15.1
+    bed's box at 24 voxels per d_p, ``benchmarks/lbm.py --bed 15.1 24``: scalar 26.2 MLUPS
+    on one thread, 16.0 on two; vector 26.3 and 44.5; docs/2026-12-17-lbm.md, "Vector
+    code, walls on two threads, a shorter stopping window").  The results are the same to
+    the bit (tests/test_lbm_kernel.py).  The inner loop runs along x, stride one in lbmpy's
     structure-of-arrays layout (fzyx), which is what ``assume_inner_stride_one`` states.
 
     OpenMP through ``CreateKernelConfig.cpu.openmp``: lbmpy 2.0's ``LatticeBoltzmannStep``
@@ -430,9 +430,9 @@ def _anderson_steady(step, dh, fluid, stencil, flow_axis, force_lu, tolerance, m
     Steady when the flow rate Q of the images stayed within ``tolerance`` (relative) over
     the last ANDERSON_WINDOW (a quarter) of the run, after at least ANDERSON_MIN_STRIDES
     strides. Not the residual |G(x) - x| of the PDFs: it is dominated by modes that do not
-    move Q, and fell slowly at fine lattices (D/d_p = 15.1, 24 voxels per d_p: 1.3e-3 of the first after
-    777 steps, 6.3e-4 after 1050), while on the 8-voxel bed Q was within 1e-6 of its
-    limit once the residual was 1e-3. Not the change over the last few strides either:
+    move Q, and fell slowly at fine lattices (D/d_p = 15.1, 24 voxels per d_p: 1.3e-3 of
+    the first after 777 steps, 6.3e-4 after 1050), while on the 8-voxel bed Q was within
+    1e-6 of its limit once the residual was 1e-3. Not the change over the last few strides either:
     the mixed Q wanders in slow waves (15.1 at 16 voxels: from -1.1e-5 to +7e-6 of its
     final value over 400 steps), and a wave's crest changes by 1e-8 per stride. Over a
     fixed fraction of the run, as in the time-stepped test's log-time view, a wave must
