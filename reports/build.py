@@ -70,7 +70,7 @@ from validation.cache import code_version, default_cache_dir, git_commit  # noqa
 from validation.campaign import LOG_NAME, THREADS_PER_RUN, campaign_executor, campaign_log, run_campaign  # noqa: E402
 from validation.cases import CASES, Case, PackedBed, Pipe, PlanePoiseuille, RectangularDuct, SphereArray  # noqa: E402
 from validation.claims import Claim, evaluate_claims  # noqa: E402
-from validation.study.claims import claims_for_tier  # noqa: E402
+from validation.study.claims import LBM_BED_MAX_UNCERTAINTY, claims_for_tier  # noqa: E402
 from validation.study.instances import BED_STUDY, SEED_SPHERE  # noqa: E402
 from validation.study.tiers import tier_specs  # noqa: E402
 from validation.tables import write_results  # noqa: E402
@@ -254,6 +254,7 @@ BED_TABLE_TITLE = "Packed beds: relative difference of each correlation from eac
 BED_RANKING_TITLE = "Packed beds: the correlations closest to each backend's permeability"
 BED_STUDY_TITLE = "Packed-bed resolution study: SPH against FEM on one packing"
 BED_SWEEP_TITLE = "Packed beds: the SPH sweep's three finest levels against the LBM on the same packings"
+LBM_BED_STUDY_TITLE = "Packed beds: the LBM's resolution study per seed bed"
 CAPTIONS.update({
     BED_PERMEABILITY_TITLE: (
         "SPH permeability k = mu U / (dP/L) of the steady run (validation.adapters.sph_bed; fixed particles and no "
@@ -300,6 +301,14 @@ CAPTIONS.update({
         "same packing (spheres whole). The finest SPH runs are what the claim sph-beds-resolved-k-vs-lbm "
         "judges; the Richardson values are where the SPH's own levels say it converges, to be read with "
         "their GCI. Rows appear only for beds with three SPH runs or more."),
+    LBM_BED_STUDY_TITLE: (
+        "Per seed bed (the case packings, 2.2 d_p, spheres whole, half-way bounce-back walls), the LBM's levels in "
+        "voxels per d_p as the lattice realised them, k at each, and the uncertainty of the finest: with four "
+        "levels or more the least-squares procedure of Eca & Hoekstra (2014; validation.convergence."
+        "least_squares_uncertainty: a power law fitted to all levels, its order kept in 0.5-2.1 with safety "
+        "factor 1.25, else the better of p = 1 and 2 with 3, widened by the fit's scatter), with three Celik et "
+        "al.'s (2008) fine-grid GCI. The claim lbm-beds-uncertainty counts a bed as bounded where its band is at "
+        f"most {LBM_BED_MAX_UNCERTAINTY:.0%}, the accuracy the SPH bed threshold states."),
     BED_STUDY_TITLE: (
         "D/dp = 5.2, 3.25 d_p long (validation.study.instances.BED_STUDY): the same 75 spheres at every SPH "
         "resolution and in the FEM mesh (spheres shrunk by 1 %). The Richardson value and its GCI are from "
@@ -345,6 +354,13 @@ def collect_report(table: pd.DataFrame, tier: str) -> Report:
             ranking = figures.bed_correlation_ranking(bed_table)
             if ranking is not None:
                 tables.append((BED_RANKING_TITLE, ranking))
+    try:
+        lbm_beds = figures.lbm_bed_convergence(table)
+    except Exception as error:  # reported, like a broken figure
+        notes.append(f"table '{LBM_BED_STUDY_TITLE}' failed: {type(error).__name__}: {error}")
+    else:
+        if lbm_beds is not None:
+            tables.append((LBM_BED_STUDY_TITLE, lbm_beds))
     try:
         sweep = figures.bed_sweep_convergence(table)
     except Exception as error:  # reported, like a broken figure

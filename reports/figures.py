@@ -565,6 +565,49 @@ def bed_sweep_convergence(table: pd.DataFrame) -> pd.DataFrame | None:
     return pd.DataFrame(records) if records else None
 
 
+def lbm_bed_convergence(table: pd.DataFrame) -> pd.DataFrame | None:
+    """The LBM's resolution study per seed bed: its levels, k, and the uncertainty of the finest.
+
+    One row per seed bed (validation.study.instances.paper_beds) with three LBM runs or more:
+    the voxels per d_p the lattice realised, k at each, and
+    :func:`validation.study.claims.lbm_resolution_study` (four or more runs: Eca & Hoekstra's
+    least squares; three: the fine-grid GCI): the fitted order, the extrapolated k, the band
+    around the finest run, and the finest over the extrapolated value.  None without such beds.
+
+    >>> from validation.study.instances import paper_beds
+    >>> rows = [{"case": "packed-bed", "backend": "lbm", "resolution": n, "status": "ok",
+    ...          "permeability": 1e-12 * (1 + 10 / n**2),
+    ...          **{f"param_{k}": v for k, v in paper_beds()[0].parameters().items()}} for n in (8, 12, 16, 24)]
+    >>> row = lbm_bed_convergence(pd.DataFrame(rows)).iloc[0]
+    >>> row["method"], round(float(row["order"]), 6), round(float(row["extrapolated [m^2]"]) * 1e12, 9)
+    ('least squares', 2.0, 1.0)
+    """
+    from validation.study.claims import lbm_resolution_study
+    from validation.study.instances import paper_beds
+
+    records = []
+    for bed in paper_beds():
+        rows, study = lbm_resolution_study(table, bed, "permeability")
+        if study is None:
+            continue
+        ok = _ok(rows)
+        ok = ok[ok["permeability"].notna()].sort_values("resolution")
+        realised = (ok["lattice_voxels_per_diameter"].fillna(ok["resolution"]) if "lattice_voxels_per_diameter" in ok
+                    else ok["resolution"]).to_numpy(float)
+        extrapolated = study.extrapolated if study.extrapolated is not None else float("nan")
+        records.append({
+            "D/dp": bed.diameter_ratio,
+            "voxels per d_p": " / ".join(f"{n:.4g}" for n in realised),
+            "k [1e-12 m^2]": " / ".join(f"{k * 1e12:.5g}" for k in study.values),
+            "method": study.method,
+            "order": study.order if study.order is not None else float("nan"),
+            "extrapolated [m^2]": extrapolated,
+            "band [%]": 100.0 * study.band if study.band is not None else float("nan"),
+            "finest / extrapolated": study.finest / extrapolated,
+        })
+    return pd.DataFrame(records) if records else None
+
+
 def bed_correlation_table(table: pd.DataFrame) -> pd.DataFrame | None:
     """Average and median |k_corr - k| / k [%] per correlation over the beds, beside the seed's.
 

@@ -323,6 +323,50 @@ def test_lbm_table_claim_fails_without_an_error_estimate_and_on_a_wide_band():
     assert claims_module.lbm_table_claim(two, "c", "s", case, "K", 4.1, 0.0).passed is None
 
 
+def _lbm_bed_rows(levels=(8, 12, 16, 24), slow_ratio=None):
+    """Every seed bed at ``levels``: k = k_0 (1 + 10 / n^2) (band ~2 %), first order at ``slow_ratio``."""
+    from validation.study.instances import paper_beds
+
+    rows = []
+    for bed in paper_beds():
+        k_0 = 1e-12 / bed.diameter_ratio
+        for n in levels:
+            error = 2.0 / n if bed.diameter_ratio == slow_ratio else 10.0 / n**2
+            rows.append(_row(bed, "lbm", n, permeability=k_0 * (1.0 + error)))
+    return rows
+
+
+def test_lbm_beds_uncertainty_passes_when_every_bed_is_bounded_and_names_the_one_that_is_not():
+    claim = claims_module.claim_lbm_beds_uncertainty(pd.DataFrame(_lbm_bed_rows()))
+    assert claim.passed is True and claim.measured == 1.0
+    assert "D/dp = 15.1: 0.0" in claim.note and "p 2.00" in claim.note
+    # one bed converging at first order (8 % above its limit at 24 voxels): its band is wide, the claim fails
+    claim = claims_module.claim_lbm_beds_uncertainty(pd.DataFrame(_lbm_bed_rows(slow_ratio=10.4)))
+    assert claim.passed is False and claim.measured == pytest.approx(7 / 8)
+    band = float(claim.note.split("D/dp = 10.4: ")[1].split(" ")[0])
+    assert band > claims_module.LBM_BED_MAX_UNCERTAINTY
+
+
+def test_lbm_beds_uncertainty_fails_on_the_measured_15_1_series_and_waits_for_four_levels():
+    from validation.study.instances import paper_beds
+
+    rows = _lbm_bed_rows()
+    # the 15.1 bed as measured (docs/2026-12-17-lbm.md, "15.1 at four levels"): the last step
+    # falls a third of what second order predicts from the one before, so no power law holds it
+    measured = {8: 1.2732e-13, 12: 1.1439e-13, 16: 1.0949e-13, 24: 1.0822e-13}
+    voxels = {8: 8.18, 12: 11.82, 16: 15.91, 24: 24.09}
+    for row in rows:
+        if row["param_diameter_ratio"] == 15.1:
+            n = int(row["resolution"])
+            row.update(permeability=measured[n], lattice_voxels_per_diameter=voxels[n])
+    claim = claims_module.claim_lbm_beds_uncertainty(pd.DataFrame(rows))
+    assert claim.passed is False and claim.measured == pytest.approx(7 / 8)
+    three = [r for r in _lbm_bed_rows() if not (r["param_diameter_ratio"] == paper_beds()[2].diameter_ratio
+                                                 and r["resolution"] == 24)]
+    claim = claims_module.claim_lbm_beds_uncertainty(pd.DataFrame(three))
+    assert claim.passed is None and "fewer than 4 successful LBM levels at D/dp = 6.6" in claim.note
+
+
 def test_every_lbm_table_claim_has_a_three_level_study_in_the_paper_tier():
     from validation.study.instances import LBM_CYLINDER_FRACTIONS, PAPER_SPHERE_FRACTIONS
     from validation.study.tiers import tier_specs

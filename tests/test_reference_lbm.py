@@ -122,6 +122,17 @@ def test_memory_refusal():
         solve_lbm(Solids(), (0.0,) * 3, (1e-5,) * 3, 1e-6, max_memory_bytes=5e5)
 
 
+def test_memory_refusal_counts_the_anderson_history_once_the_fluid_is_known(lbm_available):
+    from reference.lbm import anderson_bytes_per_fluid_cell
+
+    # a 20^3 box, all fluid: the lattice (22^3 x 417 B = 4.44 MB) fits under 10 MB, the
+    # lattice and eight strides of history (8000 x 2296 B = 18.4 MB more) do not
+    assert anderson_bytes_per_fluid_cell(3, 8) == 2296
+    with pytest.raises(ValueError, match=r"Anderson history of its 8000 fluid cells.*0\.02281 GB"):
+        solve_lbm(Solids(), (0.0,) * 3, (1e-3,) * 3, 5e-5, wall="bounce-back", steady_solver="anderson",
+                  max_memory_bytes=1e7)
+
+
 def test_unavailable_names_what_is_missing(monkeypatch):
     monkeypatch.setattr(shutil, "which", lambda name: None)
     if _has_lbmpy():  # the compiler check comes after the import

@@ -331,6 +331,27 @@ def test_the_sph_sweep_table_sets_each_bed_s_richardson_value_beside_the_lbm():
     assert row["SPH finest / LBM"] == pytest.approx((1 + 500.0 / 90**2) / 1.03, rel=1e-12)
 
 
+def test_the_lbm_bed_study_table_gives_each_bed_its_levels_fit_and_band():
+    from validation.study.instances import paper_beds
+
+    beds = paper_beds()
+    # D/dp = 5.2: four levels of an exact second-order series; 7.5: three levels (GCI); 15.1: two (no row)
+    rows = [_row(beds[0], "lbm", n, permeability=2e-12 * (1 + 10.0 / n**2), lattice_voxels_per_diameter=n + 0.1)
+            for n in (8, 12, 16, 24)]
+    rows += [_row(beds[3], "lbm", n, permeability=6e-13 * (1 + 10.0 / n**2)) for n in (8, 12, 16)]
+    rows += [_row(beds[7], "lbm", n, permeability=1e-13) for n in (8, 12)]
+    report = build.collect_report(pd.DataFrame(rows), "paper")
+    study = dict(report.tables)[build.LBM_BED_STUDY_TITLE].set_index("D/dp")
+    assert list(study.index) == [5.2, 7.5]
+    assert study.loc[5.2, "voxels per d_p"] == "8.1 / 12.1 / 16.1 / 24.1"
+    assert study.loc[5.2, "method"] == "least squares" and study.loc[7.5, "method"] == "GCI"
+    # the fit on the realised voxels: second order, not quite 2 on the asked-for ones; extrapolated near 2e-12
+    assert study.loc[5.2, "extrapolated [m^2]"] == pytest.approx(2e-12, rel=2e-3)
+    assert study.loc[7.5, "order"] == pytest.approx(2.0, rel=1e-6)
+    assert study.loc[7.5, "finest / extrapolated"] == pytest.approx(1 + 10.0 / 256, rel=1e-9)
+    assert 0 < study.loc[5.2, "band [%]"] < 5
+
+
 def test_bed_resolution_study_is_drawn_and_tabulated_against_the_fem_on_its_packing():
     from validation.study.instances import BED_STUDY, QUICK_BED
 

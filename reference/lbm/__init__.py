@@ -14,6 +14,7 @@ from .solver import (
                      LBMResult,
                      LBMUnavailable,
                      LBMUnstable,
+                     anderson_bytes_per_fluid_cell,
                      bytes_per_cell,
                      check_available,
                      memory_estimate,
@@ -21,7 +22,8 @@ from .solver import (
 )
 
 __all__ = ["Solids", "DEFAULT_WALL", "LBMNotSteady", "LBMResult", "LBMUnavailable",
-           "LBMUnstable", "bytes_per_cell", "check_available", "memory_estimate", "solve_lbm"]
+           "LBMUnstable", "anderson_bytes_per_fluid_cell", "bytes_per_cell", "check_available", "memory_estimate",
+           "solve_lbm"]
 
 from .cases import (
                      LBMArrayResult,

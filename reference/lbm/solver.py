@@ -93,14 +93,38 @@ def bytes_per_cell(dim):
     return 2 * q * 8 + (dim + 1) * 8 + 4 + 1 + 4 + 3 * dim * 8
 
 
-def memory_estimate(shape):
+def anderson_bytes_per_fluid_cell(dim, memory):
+    """Estimated memory per fluid cell, bytes, of Anderson mixing with ``memory`` earlier strides.
+
+    Its history holds ``memory`` differences of the images (Q values per fluid cell) and
+    of the residuals (the dim + 1 hydrodynamic moments); beside them live the iterate, its
+    image, the kept image, the next iterate and the gathered PDFs (5 Q values), and the
+    residual and the kept one (2 (dim + 1)).  (:class:`reference.lbm.steady.AndersonMixing`,
+    :func:`_anderson_steady`.)  The D/d_p = 15.1 bed at 32 voxels per d_p (16.3 M cells,
+    4.6 M of them fluid) peaked at 15.8 GB, of which the lattice is 7.1 GB by
+    :func:`bytes_per_cell`: the history is not small beside the lattice.
+
+    >>> anderson_bytes_per_fluid_cell(3, 8), anderson_bytes_per_fluid_cell(2, 8)
+    (2296, 1176)
+    """
+    q = 19 if dim == 3 else 9
+    return 8 * (q * (memory + 5) + (dim + 1) * (memory + 2))
+
+
+def memory_estimate(shape, fluid_cells=0, anderson_memory=0):
     """Estimated peak memory of a run on ``shape`` cells (ghost layers included), bytes.
+
+    With ``anderson_memory`` > 0, the history of Anderson mixing over ``fluid_cells``
+    cells is added (:func:`anderson_bytes_per_fluid_cell`).
 
     >>> round(memory_estimate((100, 100, 60)) / 1e9, 3)
     0.269
+    >>> round(memory_estimate((100, 100, 60), fluid_cells=200_000, anderson_memory=8) / 1e9, 3)
+    0.728
     """
     ghosted = np.prod([n + 2 for n in shape], dtype=float)
-    return float(ghosted * bytes_per_cell(len(shape)))
+    history = fluid_cells * anderson_bytes_per_fluid_cell(len(shape), anderson_memory) if anderson_memory else 0.0
+    return float(ghosted * bytes_per_cell(len(shape)) + history)
 
 
 def magic_odd_rate(omega_even, magic=MAGIC):
@@ -600,7 +624,9 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         --bed 15.1 24``); the PDFs do not depend on it.
     max_memory_bytes : float
         Refuse (ValueError) boxes whose :func:`memory_estimate` exceeds this
-        (default 16e9 bytes); raise it to run larger boxes.
+        (default 16e9 bytes): the lattice before it is voxelised, and with
+        ``steady_solver="anderson"`` the lattice and the mixing's history once the
+        fluid cells are known; raise it to run larger boxes.
     max_mass_drift : float
         Raise :class:`LBMUnstable` if |total fluid mass change| / mass exceeds it.
     permeability_guess : float or None
@@ -684,6 +710,15 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
     n_fluid = int(np.count_nonzero(fluid))
     if n_fluid == 0:
         raise ValueError("the box holds no fluid cell")
+    if steady_solver == "anderson":
+        # the mixing's history scales with the fluid cells, known only now
+        estimate = memory_estimate(shape, n_fluid, anderson_memory)
+        if estimate > max_memory_bytes:
+            raise ValueError(
+                f"the lattice of {shape} cells and the Anderson history of its {n_fluid} fluid cells "
+                f"(anderson_memory = {anderson_memory}) need about {estimate / 1e9:.4g} GB, more than "
+                f"max_memory_bytes = {max_memory_bytes / 1e9:.4g} GB; pass a larger max_memory_bytes= "
+                f"or a smaller anderson_memory= to run it anyway")
     porosity = n_fluid / fluid.size
 
     omega_odd = magic_odd_rate(omega_even)
@@ -872,5 +907,5 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
 
 
 __all__ = ["LBMResult", "LBMUnavailable", "LBMNotSteady", "LBMUnstable", "Solids",
-           "solve_lbm", "memory_estimate", "bytes_per_cell", "check_available",
+           "solve_lbm", "memory_estimate", "bytes_per_cell", "anderson_bytes_per_fluid_cell", "check_available",
            "magic_odd_rate", "lattice_viscosity", "MAGIC", "WALLS", "DEFAULT_WALL", "STEADY_SOLVERS"]

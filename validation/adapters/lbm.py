@@ -30,10 +30,11 @@ import numpy as np
 from validation.adapters.availability import missing_modules
 from validation.adapters.fields import save_fields
 from validation.adapters.progress import show_progress
-from validation.adapters.resources import check_memory
+from validation.adapters.resources import check_memory, memory_limit_bytes
 from validation.beds.correlations import bed_correlations
 from validation.beds.geometry import case_packing
 from validation.beds.packing import radial_porosity_profile
+from validation.beds.porosity import mean_porosity_foumeny
 from validation.beds.periodic import case_periodic_packing
 from validation.beds.profiles import radial_bins
 from validation.cases import (
@@ -53,6 +54,9 @@ __all__ = ["LBMBackend", "RUNNERS", "estimate_memory_bytes"]
 #: Bytes per lattice cell of a D3Q19 double-precision run with two PDF grids and its fields
 #: (reference.lbm.solver.bytes_per_cell(3)), used before lbmpy is imported.
 BYTES_PER_CELL_3D = 417.0
+#: Bytes per fluid cell of the Anderson mixing that steadies a packed bed, eight strides of
+#: history (reference.lbm.solver.anderson_bytes_per_fluid_cell(3, 8)), used before lbmpy is imported.
+ANDERSON_BYTES_PER_FLUID_CELL_3D = 2296.0
 
 
 def _lbm():
@@ -162,7 +166,7 @@ def _packed_bed(case: PackedBed, resolution: float) -> dict[str, Any]:
     porosity = packing.porosity()
     result = _lbm().lbm_packed_tube(0.5 * packing.tube_diameter, packing.length, packing.centres, packing.radii,
                                     resolution, viscosity=case.viscosity, wall="bounce-back", progress=show_progress(),
-                                    n_threads=_threads())
+                                    n_threads=_threads(), max_memory_bytes=memory_limit_bytes())
     save_fields(result.lbm, "lbm-packed-bed")
     k = float(result.permeability)
     wall_eps, eps_profile = radial_porosity_profile(packing, bin_width=dp / 10.0)
@@ -265,21 +269,32 @@ def _cells(case: Case, resolution: float) -> float:
     if isinstance(case, RandomArray):
         return (resolution * case.box_length / case.particle_diameter) ** 3
     if isinstance(case, PackedBed):
-        per_length = resolution / case.particle_diameter
-        return (case.bed_diameter * per_length + 2.0) ** 2 * max(case.length_in_particle_diameters, 4.5) * resolution
+        # the case packing is the case's length (validation.beds.geometry.case_packing), plus ghost layers
+        return (case.bed_diameter * resolution / case.particle_diameter + 2.0) ** 2 * (
+            case.length_in_particle_diameters * resolution + 2.0)
     raise ValueError(f"the lbm backend does not run case {case.cli_name!r}")
 
 
 def estimate_memory_bytes(case: Case, resolution: float) -> float:
     """Peak memory [bytes] of the run: its lattice cells times BYTES_PER_CELL_3D (2D runs are smaller).
 
-    A bed's slice is at least 4.5 d_p long here: the FEM's packing rounds the case's length
-    up to 13 SPH spacings (validation.beds.geometry), 4.4 d_p at D/dp = 15.1.
+    A packed bed is steadied by Anderson mixing (reference.lbm.cases.PACKED_TUBE_STEADY_SOLVER),
+    whose history adds ANDERSON_BYTES_PER_FLUID_CELL_3D per fluid cell: pi/4 of the box is
+    the tube, and Foumeny's mean porosity (seed eq 7) of it fluid, which lies above the
+    packings' (0.39 against 0.359 at D/dp = 15.1: docs/2026-12-17-lbm.md), so the estimate
+    errs high.  At D/dp = 15.1 and 32 voxels per d_p it gives 19.1 GB; the run peaked at 15.8 GB.
 
     >>> round(estimate_memory_bytes(SphereArray(), 16) / 2**20)  # 32^3 cells
     13
+    >>> from validation.study.instances import paper_beds
+    >>> round(estimate_memory_bytes(paper_beds()[-1], 32) / 1e9, 1)
+    19.1
     """
-    return BYTES_PER_CELL_3D * _cells(case, resolution)
+    cells = _cells(case, resolution)
+    if isinstance(case, PackedBed):
+        fluid = 0.25 * math.pi * mean_porosity_foumeny(case.diameter_ratio) * cells
+        return BYTES_PER_CELL_3D * cells + ANDERSON_BYTES_PER_FLUID_CELL_3D * fluid
+    return BYTES_PER_CELL_3D * cells
 
 
 class LBMBackend:

@@ -51,7 +51,8 @@ from validation.study.instances import (
     paper_beds,
 )
 
-__all__ = ["CLAIMS", "PAPER_BED_CLAIMS", "claims_for_tier", "paper_claims"]
+__all__ = ["CLAIMS", "LBM_BED_MAX_UNCERTAINTY", "PAPER_BED_CLAIMS", "LBMStudy", "claims_for_tier", "lbm_resolution_study",
+           "paper_claims"]
 
 
 def claim_fem_sphere_drag(table: pd.DataFrame) -> Claim:
@@ -548,59 +549,162 @@ def claim_lbm_bed_vs_fem(table: pd.DataFrame) -> Claim:
 LBM_ARRAY_MAX_GCI = 0.05
 
 
+@dataclasses.dataclass(frozen=True)
+class LBMStudy:
+    """An LBM resolution study of one case: its successful runs and the uncertainty of the finest.
+
+    ``resolutions`` are those asked for, coarse to fine, and ``values`` the quantity at each;
+    ``band`` is the relative numerical uncertainty of the finest value (None where the runs
+    give no estimate, ``what`` then saying why), ``method`` how it was found: four or more
+    runs, the least-squares uncertainty of Eca & Hoekstra (2014); three, the fine-grid GCI
+    of Celik et al. (2008).  ``extrapolated`` and ``order`` are those of the estimate.
+    """
+
+    resolutions: tuple[float, ...]
+    values: tuple[float, ...]
+    band: float | None
+    method: str
+    what: str
+    extrapolated: float | None = None
+    order: float | None = None
+
+    @property
+    def finest(self) -> float:
+        return self.values[-1]
+
+
+def lbm_resolution_study(table: pd.DataFrame, case: Case, quantity: str,
+                         minimum: int = 3) -> tuple[pd.DataFrame, LBMStudy | None]:
+    """(all LBM rows of ``case``, the study of its successful runs) from the campaign table.
+
+    The spacing is 1 / ``lattice_voxels_per_diameter``, the resolution the lattice realised
+    (the one asked for where a record lacks it).  The study is None with fewer than
+    ``minimum`` (at least 3) successful runs carrying ``quantity``.
+
+    >>> from validation.cases import SphereArray
+    >>> case = SphereArray(solid_fraction=0.125)
+    >>> rows = [{"case": case.cli_name, "backend": "lbm", "resolution": n, "status": "ok",
+    ...          "K": 4.0 * (1 - 2 / n**2), **{f"param_{k}": v for k, v in case.parameters().items()}}
+    ...         for n in (8, 12, 16, 24)]
+    >>> _, study = lbm_resolution_study(pd.DataFrame(rows), case, "K")
+    >>> study.method, round(study.order, 6), round(study.extrapolated, 9)
+    ('least squares', 2.0, 4.0)
+    """
+    rows = select_runs(table, case, "lbm")
+    ok = rows[rows["status"] == "ok"] if not rows.empty else rows
+    if quantity not in ok or ok[quantity].notna().sum() < max(3, minimum):
+        return rows, None
+    ok = ok[ok[quantity].notna()].sort_values("resolution")
+    realised = ok["lattice_voxels_per_diameter"] if "lattice_voxels_per_diameter" in ok else ok["resolution"]
+    h = 1.0 / realised.fillna(ok["resolution"]).to_numpy(float)
+    values = ok[quantity].to_numpy(float)
+    resolutions = tuple(float(r) for r in ok["resolution"])
+    kept = {"resolutions": resolutions, "values": tuple(float(v) for v in values)}
+    try:
+        if len(values) >= 4:
+            fit = least_squares_uncertainty(h, values)
+            return rows, LBMStudy(**kept, band=float(fit.relative_uncertainty), method="least squares",
+                                  what=(f"least squares over {len(values)} runs ({fit.fit}, p {fit.order:.2f}, "
+                                        f"extrapolated {fit.extrapolated:.5g}, sigma {fit.sigma:.2g})"),
+                                  extrapolated=float(fit.extrapolated), order=float(fit.order))
+        band = float(grid_convergence_index(h[-3:], values[-3:]))
+        three = convergence_study(h[-3:], values[-3:])
+        return rows, LBMStudy(**kept, band=band, method="GCI", what="GCI_fine of the three finest",
+                              extrapolated=float(three.extrapolated), order=float(three.observed_order))
+    except ValueError as error:
+        listed = ", ".join(f"{r:g}" for r in resolutions)
+        return rows, LBMStudy(**kept, band=None, method="none",
+                              what=f"no error estimate from resolutions {listed}: {error}")
+
+
 def lbm_table_claim(table: pd.DataFrame, name: str, statement: str, case: Case, quantity: str,
                     table_value: float, rounding: float) -> Claim:
     """The LBM's finest value against a published table, within the LBM's own error estimate.
 
     The tolerance is not chosen: it is the LBM's own numerical uncertainty of its finest
-    run plus the table's rounding (relative).  With four or more runs of ``case`` it is
-    the least-squares uncertainty of Eca & Hoekstra (2014) over all of them
-    (:func:`validation.convergence.least_squares_uncertainty`), which takes the scatter of
-    the runs about their power law into account; with three, the fine-grid convergence
-    index (Celik et al. 2008, F_s = 1.25, :func:`validation.convergence.grid_convergence_index`).
-    The spacing is 1 / ``lattice_voxels_per_diameter``, the resolution the lattice realised
-    (the one asked for where a record lacks it).  The
-    claim says that the table lies inside the band the LBM's own resolution study puts
-    around its finest value.  It fails where that band misses the table (converging to
-    another value, or an error estimate too small) and, so that a wide band cannot pass by
-    itself, where the study gives no estimate or one above LBM_ARRAY_MAX_GCI.
+    run plus the table's rounding (relative), from :func:`lbm_resolution_study`: with four
+    or more runs of ``case`` the least-squares uncertainty of Eca & Hoekstra (2014) over all
+    of them (:func:`validation.convergence.least_squares_uncertainty`), which takes the
+    scatter of the runs about their power law into account; with three, the fine-grid
+    convergence index (Celik et al. 2008, F_s = 1.25,
+    :func:`validation.convergence.grid_convergence_index`).  The claim says that the table
+    lies inside the band the LBM's own resolution study puts around its finest value.  It
+    fails where that band misses the table (converging to another value, or an error
+    estimate too small) and, so that a wide band cannot pass by itself, where the study
+    gives no estimate or one above LBM_ARRAY_MAX_GCI.
     """
     source = (f"the LBM's numerical uncertainty of its finest run (four or more runs: least squares, Eca & Hoekstra "
               f"2014; three: the fine-grid GCI, Celik et al. 2008) plus the table's rounding {rounding:.2g}; at most "
               f"{LBM_ARRAY_MAX_GCI:g} ({_LBM_NOTE})")
-    rows = select_runs(table, case, "lbm")
-    ok = rows[rows["status"] == "ok"] if not rows.empty else rows
+    rows, study = lbm_resolution_study(table, case, quantity)
     read = {"quantity": quantity, "runs": run_labels(rows)}
-    if quantity not in ok or ok[quantity].notna().sum() < 3:
+    if study is None:
         return missing(name, statement, LBM_ARRAY_MAX_GCI, source,
                        why_missing(rows, "lbm", f"{case.cli_name} at 3 or more resolutions"), **read)
-    ok = ok[ok[quantity].notna()].sort_values("resolution")
-    realised = ok["lattice_voxels_per_diameter"] if "lattice_voxels_per_diameter" in ok else ok["resolution"]
-    h = 1.0 / realised.fillna(ok["resolution"]).to_numpy(float)
-    values = ok[quantity].to_numpy(float)
-    finest = float(values[-1])
-    resolutions = ", ".join(f"{r:g}" for r in ok["resolution"])
-    try:
-        if len(values) >= 4:
-            study = least_squares_uncertainty(h, values)
-            band = study.relative_uncertainty
-            what = (f"least squares over {len(values)} runs ({study.fit}, p {study.order:.2f}, extrapolated "
-                    f"{study.extrapolated:.5g}, sigma {study.sigma:.2g})")
-        else:
-            band = float(grid_convergence_index(h[-3:], values[-3:]))
-            what = "GCI_fine of the three finest"
-    except ValueError as error:
-        failed = f"no error estimate from resolutions {resolutions}: {error}"
+    resolutions = ", ".join(f"{r:g}" for r in study.resolutions)
+    if study.band is None:
+        failed = study.what
+    elif study.band > LBM_ARRAY_MAX_GCI:
+        failed = f"uncertainty {study.band:.3g} ({study.what}) above {LBM_ARRAY_MAX_GCI:g} at resolutions {resolutions}"
     else:
-        failed = (None if band <= LBM_ARRAY_MAX_GCI
-                  else f"uncertainty {band:.3g} ({what}) above {LBM_ARRAY_MAX_GCI:g} at resolutions {resolutions}")
+        failed = None
     if failed is not None:
         # judged, and failed: a study without a usable error band says nothing about the table
-        return dataclasses.replace(judge(name, statement, finest, table_value, 0.0, source, note=failed, **read),
+        return dataclasses.replace(judge(name, statement, study.finest, table_value, 0.0, source, note=failed, **read),
                                    passed=False)
-    return judge(name, statement, finest, table_value, band + rounding, source,
-                 note=f"resolutions {resolutions}: uncertainty {band:.3g} ({what}), error of the finest "
-                      f"{finest / table_value - 1.0:+.3g}", **read)
+    return judge(name, statement, study.finest, table_value, study.band + rounding, source,
+                 note=f"resolutions {resolutions}: uncertainty {study.band:.3g} ({study.what}), error of the finest "
+                      f"{study.finest / table_value - 1.0:+.3g}", **read)
+
+
+#: The largest least-squares uncertainty of an LBM bed permeability at which the claim
+#: lbm-beds-uncertainty counts a seed bed as bounded: the accuracy the SPH bed threshold states
+#: (5 %, validation.adapters.sph, RUNNERS[PackedBed]), since the LBM on the same packing is the
+#: reference that threshold is judged against (claim sph-beds-resolved-k-vs-lbm); a reference
+#: less certain than the tolerance it judges cannot judge it.
+LBM_BED_MAX_UNCERTAINTY = 0.05
+#: Fewest LBM levels of a bed for its uncertainty: the least-squares fit needs four
+#: (three-level GCIs of the beds are indications, not bounds: docs/2026-12-17-lbm.md, "The seed's
+#: beds on their case packings, three levels each").
+LBM_BED_MIN_LEVELS = 4
+
+
+def claim_lbm_beds_uncertainty(table: pd.DataFrame) -> Claim:
+    """Every seed bed's LBM permeability is bounded by the LBM's own resolution study.
+
+    Per seed bed (:func:`validation.study.instances.paper_beds`, the case packings), the
+    least-squares uncertainty (Eca & Hoekstra 2014) of the finest LBM run over all its
+    levels, :func:`lbm_resolution_study` with at least LBM_BED_MIN_LEVELS runs.  Measured:
+    the fraction of the eight beds whose band is at most LBM_BED_MAX_UNCERTAINTY; it passes
+    only at 1.  The note gives every bed's band, fit and extrapolated k.  Not evaluated
+    while a seed bed has fewer levels in the campaign (the note names which).
+    """
+    name = "lbm-beds-uncertainty"
+    statement = (f"The LBM's resolution study bounds the permeability of every seed bed: the least-squares "
+                 f"uncertainty of its finest run is at most {LBM_BED_MAX_UNCERTAINTY:.0%} at each D/dp")
+    source = ("5 %: the accuracy the SPH bed threshold states (validation.adapters.sph, RUNNERS), which the LBM on "
+              "the same packing is the reference for (claim sph-beds-resolved-k-vs-lbm); least squares after "
+              f"Eca & Hoekstra (2014), validation.convergence.least_squares_uncertainty ({_LBM_NOTE})")
+    studies, lacking, all_rows = [], [], []
+    for bed in paper_beds():
+        rows, study = lbm_resolution_study(table, bed, "permeability", minimum=LBM_BED_MIN_LEVELS)
+        all_rows.append(rows)
+        if study is None:
+            lacking.append(f"{bed.diameter_ratio:g}")
+        else:
+            studies.append((bed.diameter_ratio, study))
+    read = {"quantity": "permeability", "runs": run_labels(*all_rows)}
+    bands = "; ".join(
+        f"D/dp = {ratio:g}: " + ("no estimate" if s.band is None else
+                                 f"{s.band:.3g} (p {s.order:.2f}, extrapolated {s.extrapolated:.4g} m^2, "
+                                 f"finest {s.finest:.4g} at {s.resolutions[-1]:g})")
+        for ratio, s in studies)
+    if lacking:
+        return missing(name, statement, 0.0, source,
+                       f"fewer than {LBM_BED_MIN_LEVELS} successful LBM levels at D/dp = {', '.join(lacking)}"
+                       + (f"; {bands}" if bands else ""), "at_least", **read)
+    bounded = [s.band is not None and s.band <= LBM_BED_MAX_UNCERTAINTY for _, s in studies]
+    return judge(name, statement, sum(bounded) / len(bounded), 1.0, 0.0, source, "at_least", note=bands, **read)
 
 
 def _lbm_zick_homsy_claim(solid_fraction: float, K_table: float) -> Callable[[pd.DataFrame], Claim]:
@@ -630,7 +734,8 @@ def _lbm_cylinder_claim(solid_fraction: float) -> Callable[[pd.DataFrame], Claim
 
 
 CLAIMS += [claim_bed_force_independence, claim_bed_porosity, claim_lbm_sphere_drag, claim_lbm_poiseuille_order]
-PAPER_BED_CLAIMS: list[Callable[[pd.DataFrame], Claim]] = [claim_lbm_bed_vs_fem, claim_beds_steady,
+PAPER_BED_CLAIMS: list[Callable[[pd.DataFrame], Claim]] = [claim_lbm_bed_vs_fem, claim_lbm_beds_uncertainty,
+                                                           claim_beds_steady,
                                                            claim_bed_ergun_large_ratio,
                                                            claim_bed_sph_vs_fem, claim_beds_resolved_sph_vs_fem,
                                                            claim_beds_resolved_sph_vs_lbm]

@@ -127,10 +127,11 @@ LBM_CYLINDER_STUDIES = (((0.05, 0.1), (8.0, 11.0, 16.0, 22.0, 32.0)),
 LBM_CYLINDER_FRACTIONS = tuple(c for fractions, _ in LBM_CYLINDER_STUDIES for c in fractions)
 LBM_CHANNEL_RESOLUTIONS = (8.0, 16.0, 32.0)
 LBM_QUICK_BED_RESOLUTION = 8.0
-#: Every seed bed at each (the case packings are 2.2 d_p long, so 15.1 at 16 per d_p is 2.1
-#: million cells, and the steady-state test of reference.lbm.steady stops a bed in 1100-7800
-#: steps: docs/2026-12-17-lbm.md, "The seed's beds on their case packings").
-LBM_BED_RESOLUTIONS = (8.0, 12.0, 16.0)
+#: Every seed bed at each: four levels, for the least-squares uncertainty of the claim
+#: lbm-beds-uncertainty (validation.study.claims).  The case packings are 2.2 d_p long, so 15.1 at
+#: 24 per d_p is 7.1 million cells, steady by Anderson mixing in 2625 steps, 12.7 min on two threads
+#: here (docs/2026-12-17-lbm.md, "D/d_p = 15.1 at 24 voxels per d_p", "Four levels per bed").
+LBM_BED_RESOLUTIONS = (8.0, 12.0, 16.0, 24.0)
 #: The length of a long bed, in particle diameters: the longest of the bed-length study
 #: (benchmarks/bed_length.py), where porosity and k have stopped changing with the period to
 #: within the scatter between packing seeds (docs/2026-12-17-lbm.md, "The bed length").  The
