@@ -24,6 +24,11 @@ def test_lbm_bed_velocity_profile_adds_up_to_the_superficial_velocity(lbm_availa
     # (tests/test_lbm_anderson.py has both sides)
     assert record["lbm_steady_solver"] == "anderson"
     assert abs(record["lbm_step_alternation"]) < 1e-6
+    # the lattice the resolution studies read: whole voxels along the slice, near the resolution asked for
+    voxels = record["lattice_voxels_per_diameter"]
+    assert voxels == record["voxels_per_diameter"]
+    assert record["bed_length_dp"] * voxels == pytest.approx(round(record["bed_length_dp"] * voxels), abs=1e-9)
+    assert abs(voxels / LBM_QUICK_BED_RESOLUTION - 1.0) < 0.5 / (record["bed_length_dp"] * LBM_QUICK_BED_RESOLUTION)
     dp = record["particle_diameter"]
     radius = 0.5 * QUICK_BED.diameter_ratio * dp
     distance = np.asarray(record["profile_velocity_wall_distance_dp"]) * dp

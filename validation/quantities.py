@@ -101,7 +101,8 @@ QUANTITIES: dict[str, Quantity] = {
     "elements_per_particle_diameter": _Q("1", "FEM elements per particle diameter (largest edge d_p / this)"),
     # lattice Boltzmann (validation.adapters.lbm)
     "voxels_per_diameter": _Q("1", "lattice cells per sphere, cylinder or particle diameter"),
-    "lattice_voxels_per_diameter": _Q("1", "d / dx the array's lattice realises (whole cells per side)"),
+    "lattice_voxels_per_diameter": _Q("1", "d / dx the lattice realises (an array: whole cells per side; "
+                                          "a bed: whole voxels along the slice)"),
     "voxels_across": _Q("1", "lattice cells across the channel"),
     "voxel_porosity": _Q("1", "fluid-cell fraction of the lattice (of the tube, for a bed)"),
     "steps": _Q("1", "lattice time steps to steady state"),

@@ -34,8 +34,8 @@ from validation.adapters.resources import check_memory, memory_limit_bytes
 from validation.beds.correlations import bed_correlations
 from validation.beds.geometry import case_packing
 from validation.beds.packing import radial_porosity_profile
-from validation.beds.porosity import mean_porosity_foumeny
 from validation.beds.periodic import case_periodic_packing
+from validation.beds.porosity import mean_porosity_foumeny
 from validation.beds.profiles import radial_bins
 from validation.cases import (
     Case,
@@ -183,6 +183,9 @@ def _packed_bed(case: PackedBed, resolution: float) -> dict[str, Any]:
             "n_spheres": int(packing.n_spheres), "bed_length": float(packing.length),
             "bed_length_dp": float(packing.length / dp), "bed_length_note": note,
             "voxels_per_diameter": float(result.voxels_per_diameter),
+            # the same, under the name the resolution studies read for every LBM case
+            # (validation.study.claims.lbm_resolution_study): the slice holds whole voxels
+            "lattice_voxels_per_diameter": float(result.voxels_per_diameter),
             **{k_: v for k_, v in _solver_record(result.lbm).items() if k_ != "voxel_porosity"}}
 
 

@@ -122,8 +122,13 @@ LBM_SPHERE_RESOLUTIONS = (8.0, 12.0, 16.0)
 LBM_SPHERE_STUDIES = (((0.027, 0.064), (8.0, 9.0, 10.0, 12.0, 14.0)),
                       ((0.125, 0.216), (12.0, 14.0, 16.0, 19.0, 22.0, 26.0)),
                       ((0.343, 0.45), (19.0, 22.0, 26.0, 32.0, 38.0)))
+#: The densest cylinder array (c = 0.6, a gap of 0.14 d) starts at 32 per diameter: at 16 its gap
+#: is 2.3 voxels and the mean over four lattice positions scatters by 7 %, so that the levels
+#: 16-64 gave a least-squares band of 6.5 %, above the 5 % cap; 32-128 give 0.70 %
+#: (docs/2026-12-17-lbm.md, "The densest cylinder array").
 LBM_CYLINDER_STUDIES = (((0.05, 0.1), (8.0, 11.0, 16.0, 22.0, 32.0)),
-                        ((0.2, 0.3, 0.4, 0.5, 0.6), (16.0, 22.0, 32.0, 45.0, 64.0)))
+                        ((0.2, 0.3, 0.4, 0.5), (16.0, 22.0, 32.0, 45.0, 64.0)),
+                        ((0.6,), (32.0, 45.0, 64.0, 90.0, 128.0)))
 LBM_CYLINDER_FRACTIONS = tuple(c for fractions, _ in LBM_CYLINDER_STUDIES for c in fractions)
 LBM_CHANNEL_RESOLUTIONS = (8.0, 16.0, 32.0)
 LBM_QUICK_BED_RESOLUTION = 8.0
