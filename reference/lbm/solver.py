@@ -101,8 +101,9 @@ def anderson_bytes_per_fluid_cell(dim, memory):
     image, the kept image, the next iterate and the gathered PDFs (5 Q values), and the
     residual and the kept one (2 (dim + 1)).  (:class:`reference.lbm.steady.AndersonMixing`,
     :func:`_anderson_steady`.)  The D/d_p = 15.1 bed at 32 voxels per d_p (16.3 M cells,
-    4.6 M of them fluid) peaked at 15.8 GB, of which the lattice is 7.1 GB by
-    :func:`bytes_per_cell`: the history is not small beside the lattice.
+    4.56 M of them fluid) peaked at 17.56 GB (maximum resident set size), where
+    :func:`memory_estimate` gives 17.54 GB, 7.06 GB of it the lattice: the history is
+    not small beside the lattice.
 
     >>> anderson_bytes_per_fluid_cell(3, 8), anderson_bytes_per_fluid_cell(2, 8)
     (2296, 1176)

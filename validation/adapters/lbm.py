@@ -285,7 +285,7 @@ def estimate_memory_bytes(case: Case, resolution: float) -> float:
     whose history adds ANDERSON_BYTES_PER_FLUID_CELL_3D per fluid cell: pi/4 of the box is
     the tube, and Foumeny's mean porosity (seed eq 7) of it fluid, which lies above the
     packings' (0.39 against 0.359 at D/dp = 15.1: docs/2026-12-17-lbm.md), so the estimate
-    errs high.  At D/dp = 15.1 and 32 voxels per d_p it gives 19.1 GB; the run peaked at 15.8 GB.
+    errs high.  At D/dp = 15.1 and 32 voxels per d_p it gives 19.1 GB; the run peaked at 17.6 GB.
 
     >>> round(estimate_memory_bytes(SphereArray(), 16) / 2**20)  # 32^3 cells
     13
