@@ -354,20 +354,16 @@ def collect_report(table: pd.DataFrame, tier: str) -> Report:
             ranking = figures.bed_correlation_ranking(bed_table)
             if ranking is not None:
                 tables.append((BED_RANKING_TITLE, ranking))
-    try:
-        lbm_beds = figures.lbm_bed_convergence(table)
-    except Exception as error:  # reported, like a broken figure
-        notes.append(f"table '{LBM_BED_STUDY_TITLE}' failed: {type(error).__name__}: {error}")
-    else:
-        if lbm_beds is not None:
-            tables.append((LBM_BED_STUDY_TITLE, lbm_beds))
-    try:
-        sweep = figures.bed_sweep_convergence(table)
-    except Exception as error:  # reported, like a broken figure
-        notes.append(f"table '{BED_SWEEP_TITLE}' failed: {type(error).__name__}: {error}")
-    else:
-        if sweep is not None:
-            tables.append((BED_SWEEP_TITLE, sweep))
+    # tables that are left out, without a note, where the campaign has no runs for them
+    for title, make in ((LBM_BED_STUDY_TITLE, figures.lbm_bed_convergence),
+                        (BED_SWEEP_TITLE, figures.bed_sweep_convergence)):
+        try:
+            made = make(table)
+        except Exception as error:  # reported, like a broken figure
+            notes.append(f"table '{title}' failed: {type(error).__name__}: {error}")
+        else:
+            if made is not None:
+                tables.append((title, made))
     for title, make in candidates:
         try:
             fig = make()
