@@ -306,7 +306,8 @@ CAPTIONS.update({
         "voxels per d_p as the lattice realised them, k at each, and the uncertainty of the finest: with four "
         "levels or more the least-squares procedure of Eca & Hoekstra (2014; validation.convergence."
         "least_squares_uncertainty: a power law fitted to all levels, its order kept in 0.5-2.1 with safety "
-        "factor 1.25, else the better of p = 1 and 2 with 3, each fit made plainly and with weights 1/h, the one "
+        "factor 1.25, else the better of p = 1 and 2 (and of h + h^2 below 0.5) with 3, each fit made plainly and "
+        "with weights 1/h, the one "
         "of smaller scatter kept, the band widened by that scatter), with three Celik et "
         "al.'s (2008) fine-grid GCI. The claim lbm-beds-uncertainty counts a bed as bounded where its band is at "
         f"most {LBM_BED_MAX_UNCERTAINTY:.0%}, the accuracy the SPH bed threshold states."),

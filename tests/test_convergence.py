@@ -333,6 +333,31 @@ def test_least_squares_keeps_the_fit_of_smaller_standard_deviation_weighted_or_n
     assert study.weighted and study.extrapolated != pytest.approx(plain.extrapolated, rel=1e-6)
 
 
+def test_least_squares_adds_the_h_plus_h2_fit_below_order_one_half():
+    # p = 0.3 exactly: the free fit finds it, and below 0.5 Eca & Hoekstra add
+    # phi_0 + a1 h + a2 h^2 to the fixed-order fits; recomputed here with numpy.polyfit
+    # (weights on the residuals: sqrt(w)) and sigma = sqrt(sum n w r^2 / (n - m))
+    h = 1.0 / np.array([12.0, 16.0, 24.0, 32.0, 48.0])
+    f = 1.0 + 0.5 * h**0.3
+    n = h.size
+    candidates = []
+    for weighted, w in ((False, np.full(n, 1.0 / n)), (True, (1.0 / h) / np.sum(1.0 / h))):
+        for name, degree in (("p=2", None), ("p=1", 1), ("p=1+2", 2)):
+            x = h**2 if degree is None else h
+            coefficients = np.polyfit(x, f, 1 if degree is None else degree, w=np.sqrt(w))
+            residual = f - np.polyval(coefficients, x)
+            m = 1 + (2 if name == "p=1+2" else 1)
+            candidates.append((np.sqrt(np.sum(n * w * residual**2) / (n - m)), name, weighted, coefficients[-1]))
+    sigma, name, weighted, intercept = min(candidates, key=lambda c: c[0])
+    study = least_squares_uncertainty(h, f)
+    assert name == "p=1+2"  # the curvature of h^0.3 is what the third parameter takes up
+    assert (study.fit, study.weighted, study.order, study.safety_factor) == (name, weighted, 1.0, 3.0)
+    assert study.sigma == pytest.approx(sigma, rel=1e-9)
+    assert study.extrapolated == pytest.approx(intercept, rel=1e-12)
+    # above p = 2.1 the mixed fit is not among the candidates (p = 3, as above)
+    assert least_squares_uncertainty(h, 1.0 + 5.0 * h**3).fit in ("p=1", "p=2")
+
+
 def test_least_squares_widens_the_band_when_the_scatter_exceeds_the_trend():
     h = np.array([0.04, 0.045, 0.05, 0.055, 0.06, 0.065])
     trend = 1.0 - 0.5 * h**2

@@ -547,8 +547,8 @@ def fit_order_loglog(h, errors) -> tuple[float, float]:
 class LeastSquaresStudy:
     """Result of :func:`least_squares_uncertainty` (values in the unit of the data).
 
-    ``fit``: "power" (order fitted), "p=1" or "p=2" (order fixed); ``order`` the
-    fitted or fixed p; ``weighted`` whether the kept fit is the weighted one;
+    ``fit``: "power" (order fitted), "p=1", "p=2" or "p=1+2" (orders fixed); ``order``
+    the fitted or fixed p (1 for "p=1+2", its leading term); ``weighted`` whether the kept fit is the weighted one;
     ``extrapolated`` phi_0; ``finest`` phi_1 and ``fitted_finest`` the fit at h_1;
     ``sigma`` the standard deviation of the fit; ``data_range`` Delta phi;
     ``safety_factor`` F_s; ``uncertainty`` U (absolute) and ``relative_uncertainty``
@@ -575,9 +575,9 @@ def _fit_sigma(f, fitted, weights, parameters):
     return float(np.sqrt(np.sum(n * weights * (f - fitted) ** 2) / (n - parameters)))
 
 
-def _fixed_order_fit(h, f, order, weights=None):
-    """phi_0 + alpha h^order by (weighted) linear least squares: coefficients and fitted values."""
-    design = np.column_stack([np.ones_like(h), h**order])
+def _fixed_order_fit(h, f, orders, weights=None):
+    """phi_0 + sum_j alpha_j h^orders[j] by (weighted) linear least squares: coefficients, fitted values."""
+    design = np.column_stack([np.ones_like(h), *(h**order for order in orders)])
     root = np.ones_like(h) if weights is None else np.sqrt(weights)
     coefficients, *_ = np.linalg.lstsq(design * root[:, None], f * root, rcond=None)
     return coefficients, design @ coefficients
@@ -591,7 +591,7 @@ def _power_fit(h, f, weights):
 
     # started from the better fixed-order fit (p = 2 on a tie), on h / h_1 so that alpha is
     # of the size of the error
-    start_order, (start, _) = min(((order, _fixed_order_fit(h, f, order, weights)) for order in (2.0, 1.0)),
+    start_order, (start, _) = min(((order, _fixed_order_fit(h, f, (order,), weights)) for order in (2.0, 1.0)),
                                   key=lambda pair: np.sum(weights * (f - pair[1][1]) ** 2))
     try:
         with warnings.catch_warnings():
@@ -612,17 +612,20 @@ def least_squares_uncertainty(h, f, weighted: bool = True) -> LeastSquaresStudy:
     irregularly from one grid to the next), three grids give an order that is the
     scatter's, and the GCI says little.  Eca & Hoekstra fit
     :math:`\phi_i = \phi_0 + \alpha h_i^p` to all the grids by least squares and
-    widen the estimate by the fit's scatter.  Their procedure, less one fit: for
-    p < 0.5 they add :math:`\phi_0 + \alpha_1 h + \alpha_2 h^2` to the fixed-order
-    fits, which this function does not make (it uses p = 1 and p = 2 there too):
+    widen the estimate by the fit's scatter.  Their procedure:
 
     1. Each fit twice, by plain least squares and with their weights
        :math:`w_i = (1/h_i) / \sum_j (1/h_j)` (minimising :math:`\sum w_i (\phi_i -
        \phi_{fit}(h_i))^2`, so that the fine grids count more); of the two the one of
        smaller standard deviation :math:`\sigma` is kept.
     2. Fit :math:`\phi_0, \alpha, p`.  With :math:`0.5 \le p < 2.1` keep it,
-       :math:`F_s = 1.25`; otherwise fit :math:`p = 1` and :math:`p = 2` with
-       :math:`p` fixed, keep the one of smallest standard deviation, :math:`F_s = 3`.
+       :math:`F_s = 1.25`.  Otherwise :math:`F_s = 3` and the fit of smallest standard
+       deviation among the fixed-order ones: :math:`\phi_0 + \alpha h^2` and
+       :math:`\phi_0 + \alpha h` for :math:`p \ge 2.1`; these and
+       :math:`\phi_0 + \alpha_1 h + \alpha_2 h^2` (``fit`` "p=1+2", ``order`` 1, its
+       leading term) for :math:`p < 0.5`, where the data show no single order (a
+       series that turns, as the bed permeabilities at 24-48 voxels per d_p do).  Where no
+       power law can be fitted at all, the :math:`p < 0.5` set.
     3. :math:`\sigma = \sqrt{\sum n w_i (\phi_i - \phi_{fit}(h_i))^2 / (n - m)}`
        (:math:`m` fitted parameters; :math:`w_i = 1/n` without weights),
        :math:`\Delta\phi = (\phi_{max} - \phi_{min}) / (n - 1)`,
@@ -632,7 +635,9 @@ def least_squares_uncertainty(h, f, weighted: bool = True) -> LeastSquaresStudy:
        :math:`U = 3 (\sigma / \Delta\phi) (\delta + \sigma + |\phi_1 - \phi_{fit}(h_1)|)`.
 
     ``weighted=False`` makes the plain fits only (the suite's procedure until
-    2026-12-18; docs/2026-12-17-lbm.md, "The weighted fits").
+    2026-12-18; docs/2026-12-17-lbm.md, "The weighted fits").  The h + h^2 fit joined
+    the p < 0.5 set later that day (docs/2026-12-17-lbm.md, "The last of Eca &
+    Hoekstra's fits").
 
     >>> study = least_squares_uncertainty([0.1, 0.125, 0.15, 0.2], [1.005, 1.0078125, 1.01125, 1.02])
     >>> study.fit, round(study.order, 6), round(study.extrapolated, 9), round(study.uncertainty, 9)
@@ -655,13 +660,17 @@ def least_squares_uncertainty(h, f, weighted: bool = True) -> LeastSquaresStudy:
     if kept is not None and 0.5 <= kept[3] < 2.1:
         safety = 1.25
     else:
+        # listed so that min() keeps, of equal sigmas, p = 2 (the methods' order) before p = 1,
+        # both before the three-parameter fit, and the plain fit before the weighted
+        orders: list[tuple[float, ...]] = [(2.0,), (1.0,)]
+        if kept is None or kept[3] < 0.5:
+            orders.append((1.0, 2.0))
         fixed = []
-        # listed so that min() keeps, of equal sigmas, p = 2 (the methods' order) before p = 1
-        # and the plain fit before the weighted
-        for order in (2.0, 1.0):
+        for terms in orders:
             for is_weighted, weights in weight_sets:
-                coefficients, fitted = _fixed_order_fit(hs, fs, order, weights)
-                fixed.append((_fit_sigma(fs, fitted, weights, 2), is_weighted, f"p={order:g}", order,
+                coefficients, fitted = _fixed_order_fit(hs, fs, terms, weights)
+                fixed.append((_fit_sigma(fs, fitted, weights, 1 + len(terms)), is_weighted,
+                              "p=" + "+".join(f"{order:g}" for order in terms), terms[0],
                               float(coefficients[0]), fitted))
         kept = min(fixed, key=lambda candidate: candidate[0])
         safety = 3.0
