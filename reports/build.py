@@ -255,6 +255,7 @@ BED_RANKING_TITLE = "Packed beds: the correlations closest to each backend's per
 BED_STUDY_TITLE = "Packed-bed resolution study: SPH against FEM on one packing"
 BED_SWEEP_TITLE = "Packed beds: the SPH sweep's three finest levels against the LBM on the same packings"
 LBM_BED_STUDY_TITLE = "Packed beds: the LBM's resolution study per seed bed"
+BED_LBM_VERDICT_TITLE = "Packed beds: the correlations within the LBM's uncertainty"
 CAPTIONS.update({
     BED_PERMEABILITY_TITLE: (
         "SPH permeability k = mu U / (dP/L) of the steady run (validation.adapters.sph_bed; fixed particles and no "
@@ -311,6 +312,12 @@ CAPTIONS.update({
         "of smaller scatter kept, the band widened by that scatter), with three Celik et "
         "al.'s (2008) fine-grid GCI. The claim lbm-beds-uncertainty counts a bed as bounded where its band is at "
         f"most {LBM_BED_MAX_UNCERTAINTY:.0%}, the accuracy the SPH bed threshold states."),
+    BED_LBM_VERDICT_TITLE: (
+        "Per correlation (Ergun and the wall-corrected ones, at each packing's porosity), the seed beds where its "
+        "k lies within the band of the LBM's finest run (the table above: Eca & Hoekstra's least squares over the "
+        "LBM's levels), and its k over the LBM's. 'holds': inside at every bed, so these runs do not tell it "
+        "apart from the others that hold; 'fails': outside at every bed, ruled out by more than the LBM's "
+        "uncertainty."),
     BED_STUDY_TITLE: (
         "D/dp = 5.2, 3.25 d_p long (validation.study.instances.BED_STUDY): the same 75 spheres at every SPH "
         "resolution and in the FEM mesh (spheres shrunk by 1 %). The Richardson value and its GCI are from "
@@ -358,6 +365,7 @@ def collect_report(table: pd.DataFrame, tier: str) -> Report:
                 tables.append((BED_RANKING_TITLE, ranking))
     # tables that are left out, without a note, where the campaign has no runs for them
     for title, make in ((LBM_BED_STUDY_TITLE, figures.lbm_bed_convergence),
+                        (BED_LBM_VERDICT_TITLE, figures.bed_correlations_against_lbm),
                         (BED_SWEEP_TITLE, figures.bed_sweep_convergence)):
         try:
             made = make(table)
@@ -415,11 +423,35 @@ def _bed_sweep_sentence(table: pd.DataFrame) -> str:
     return " SPH k over the FEM's on the same packing, beds " + "; ".join(parts) + "."
 
 
+def _bed_verdict_sentence(table: pd.DataFrame) -> str:
+    """The correlations that hold and fail within the LBM's band, beside the seed's finding, from the table."""
+    verdicts = figures.bed_correlations_against_lbm(table)
+    if verdicts is None:
+        return "This campaign has no LBM resolution study of the seed beds to judge the correlations with."
+    by_verdict = verdicts.groupby(verdicts["verdict"].where(verdicts["verdict"].isin(["holds", "fails"]), "some"))
+
+    def names(kind: str) -> str:
+        if kind not in by_verdict.groups:
+            return "none"
+        block = by_verdict.get_group(kind)
+        if kind == "some":
+            return ", ".join(f"{row['correlation']} ({row['verdict']}; outside at D/dp = {row['outside at D/dp']})"
+                             for _, row in block.iterrows())
+        return ", ".join(block["correlation"])
+
+    seed = figures.SEED_CORRELATION_DIFFERENCES
+    seed_text = "; ".join(f"{name} median {median} %" for name, (_, median) in seed.items())
+    return (f" In this campaign ({int(verdicts['beds'].max())} beds judged): within the band at every bed: "
+            f"{names('holds')}; at some: {names('some')}; outside at every bed: {names('fails')}. The seed, "
+            f"from its SPH: {seed_text}, the others {figures.SEED_OTHERS_MEDIAN} %.")
+
+
 #: Captions that quote numbers are computed from the campaign table they describe.
 COMPUTED_CAPTIONS = {
     BED_PERMEABILITY_TITLE: lambda table: f"{CAPTIONS[BED_PERMEABILITY_TITLE]} {_bed_study_sentence(table)}"
                                           f"{_bed_sweep_sentence(table)}",
     BED_STUDY_TITLE: lambda table: f"{CAPTIONS[BED_STUDY_TITLE]} {_bed_study_sentence(table)}",
+    BED_LBM_VERDICT_TITLE: lambda table: f"{CAPTIONS[BED_LBM_VERDICT_TITLE]}{_bed_verdict_sentence(table)}",
 }
 
 

@@ -38,6 +38,7 @@ __all__ = [
     "bed_permeability_figure",
     "bed_profile_figure",
     "bed_correlation_ranking",
+    "bed_correlations_against_lbm",
     "bed_sweep_convergence",
     "bed_resolution_figure",
     "bed_study_convergence",
@@ -319,7 +320,9 @@ SEED_CORRELATION_DIFFERENCES = {
     "Reichelt": ("50", "26"),
     "Foumeny": ("87", "91"),
 }
-_SEED_OTHERS = ("-", "160-344 (range of the others)")
+#: The seed's range of the remaining models' median differences [%].
+SEED_OTHERS_MEDIAN = "160-344"
+_SEED_OTHERS = ("-", f"{SEED_OTHERS_MEDIAN} (range of the others)")
 
 
 def _bed_runs(table: pd.DataFrame) -> pd.DataFrame:
@@ -606,6 +609,60 @@ def lbm_bed_convergence(table: pd.DataFrame) -> pd.DataFrame | None:
             "finest / extrapolated": study.finest / extrapolated,
         })
     return pd.DataFrame(records) if records else None
+
+
+def bed_correlations_against_lbm(table: pd.DataFrame) -> pd.DataFrame | None:
+    """Which correlations hold for the seed beds within the LBM's own uncertainty.
+
+    Per seed bed (validation.study.instances.paper_beds, the case packings) whose LBM
+    resolution study gives a band (:func:`validation.study.claims.lbm_resolution_study`:
+    four or more levels, Eca & Hoekstra's least squares; three, the fine-grid GCI), each
+    correlation's k (Ergun and ``WALL_CORRELATIONS``, at the packing's porosity, from the
+    finest run's record) is inside when :math:`|k_{corr} / k_{LBM} - 1|` is at most that
+    band around the finest LBM k.  One row per correlation: the beds judged, how many are
+    inside, the D/dp of those outside, the range of k_corr / k_LBM, and the verdict: "holds" (inside at every bed),
+    "fails" (outside at every bed) or "n of N".  A correlation inside at every bed is not
+    told apart from the others inside by these runs; one outside at every bed is ruled out
+    by more than the LBM's uncertainty.  None without such beds.
+
+    >>> from validation.study.instances import paper_beds
+    >>> bed = paper_beds()[0]
+    >>> rows = [{"case": "packed-bed", "backend": "lbm", "resolution": n, "status": "ok",
+    ...          "permeability": 1e-12 * (1 + 10 / n**2), "ergun_permeability": 1.3e-12, "k_reichelt": 1.01e-12,
+    ...          **{f"param_{k}": v for k, v in bed.parameters().items()}} for n in (8, 12, 16, 24)]
+    >>> verdicts = bed_correlations_against_lbm(pd.DataFrame(rows)).set_index("correlation")["verdict"]
+    >>> verdicts["Ergun"], verdicts["Reichelt"]
+    ('fails', 'holds')
+    """
+    from validation.study.claims import lbm_resolution_study
+    from validation.study.instances import paper_beds
+
+    judged: dict[str, list[tuple[float, float, bool]]] = {}
+    for bed in paper_beds():
+        rows, study = lbm_resolution_study(table, bed, "permeability")
+        if study is None or study.band is None:
+            continue
+        ok = _ok(rows)
+        finest = ok[ok["permeability"].notna()].sort_values("resolution").iloc[-1]
+        columns = {"Ergun": "ergun_permeability", **_correlation_columns(ok)}
+        for name, column in columns.items():
+            value = float(finest.get(column, float("nan")))
+            if np.isfinite(value):
+                ratio = value / study.finest
+                judged.setdefault(name, []).append((bed.diameter_ratio, ratio, abs(ratio - 1.0) <= study.band))
+    if not judged:
+        return None
+    records = []
+    for name, results in judged.items():
+        ratios = np.array([ratio for _, ratio, _ in results])
+        outside = [f"{ratio:g}" for ratio, _, within in results if not within]
+        inside = len(results) - len(outside)
+        verdict = "holds" if not outside else "fails" if inside == 0 else f"{inside} of {len(results)}"
+        records.append({"correlation": name, "beds": len(results), "inside the LBM band": inside,
+                        "outside at D/dp": ", ".join(outside) if 0 < len(outside) < len(results) else
+                        ("all" if outside else "-"),
+                        "k_corr / k_LBM": f"{ratios.min():.3f}-{ratios.max():.3f}", "verdict": verdict})
+    return pd.DataFrame(records)
 
 
 def bed_correlation_table(table: pd.DataFrame) -> pd.DataFrame | None:

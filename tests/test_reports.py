@@ -352,6 +352,32 @@ def test_the_lbm_bed_study_table_gives_each_bed_its_levels_fit_and_band():
     assert 0 < study.loc[5.2, "band [%]"] < 5
 
 
+def test_the_correlations_are_judged_against_each_bed_s_lbm_band():
+    from validation.study.instances import paper_beds
+
+    beds = paper_beds()
+    series = {beds[0]: 2e-12, beds[3]: 6e-13}  # four levels each, exact second order: small bands
+    k_finest = {bed: k0 * (1 + 10.0 / 24**2) for bed, k0 in series.items()}
+    bands = {}
+    for bed, k0 in series.items():
+        rows = [_row(bed, "lbm", n, permeability=k0 * (1 + 10.0 / n**2)) for n in (8, 12, 16, 24)]
+        bands[bed] = 0.01 * dict(build.collect_report(pd.DataFrame(rows), "paper").tables)[
+            build.LBM_BED_STUDY_TITLE].iloc[0]["band [%]"]
+    # Ergun 1.3 x (outside both), Reichelt 0.5 band off (inside both), Cheng inside at 7.5 only
+    cheng = {beds[0]: 1 + 1.5 * bands[beds[0]], beds[3]: 1 - 0.5 * bands[beds[3]]}
+    rows = [_row(bed, "lbm", n, permeability=k0 * (1 + 10.0 / n**2), ergun_permeability=1.3 * k_finest[bed],
+                 k_reichelt=(1 + 0.5 * bands[bed]) * k_finest[bed], k_cheng=cheng[bed] * k_finest[bed])
+            for bed, k0 in series.items() for n in (8, 12, 16, 24)]
+    report = build.collect_report(pd.DataFrame(rows), "paper")
+    verdicts = dict(report.tables)[build.BED_LBM_VERDICT_TITLE].set_index("correlation")
+    assert list(verdicts["verdict"]) == ["fails", "holds", "1 of 2"]
+    assert verdicts.loc["Cheng", "outside at D/dp"] == "5.2"
+    assert verdicts.loc["Ergun", "k_corr / k_LBM"] == "1.300-1.300"
+    caption = build._caption(build.BED_LBM_VERDICT_TITLE, report.table)
+    assert "within the band at every bed: Reichelt;" in caption and "outside at every bed: Ergun." in caption
+    assert "Cheng (1 of 2; outside at D/dp = 5.2)" in caption
+
+
 def test_bed_resolution_study_is_drawn_and_tabulated_against_the_fem_on_its_packing():
     from validation.study.instances import BED_STUDY, QUICK_BED
 
