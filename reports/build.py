@@ -317,7 +317,9 @@ CAPTIONS.update({
         "k lies within the band of the LBM's finest run (the table above: Eca & Hoekstra's least squares over the "
         "LBM's levels), and its k over the LBM's. 'holds': inside at every bed, so these runs do not tell it "
         "apart from the others that hold; 'fails': outside at every bed, ruled out by more than the LBM's "
-        "uncertainty."),
+        "uncertainty. A core share of the flow far above the core's share of the cross-section marks a channel "
+        "that the packing leaves open along the axis, which no correlation knows of (docs/2026-12-17-lbm.md, "
+        "\"An open axial channel at D/dp = 5.8\")."),
     BED_STUDY_TITLE: (
         "D/dp = 5.2, 3.25 d_p long (validation.study.instances.BED_STUDY): the same 75 spheres at every SPH "
         "resolution and in the FEM mesh (spheres shrunk by 1 %). The Richardson value and its GCI are from "
@@ -443,7 +445,30 @@ def _bed_verdict_sentence(table: pd.DataFrame) -> str:
     seed_text = "; ".join(f"{name} median {median} %" for name, (_, median) in seed.items())
     return (f" In this campaign ({int(verdicts['beds'].max())} beds judged): within the band at every bed: "
             f"{names('holds')}; at some: {names('some')}; outside at every bed: {names('fails')}. The seed, "
-            f"from its SPH: {seed_text}, the others {figures.SEED_OTHERS_MEDIAN} %.")
+            f"from its SPH: {seed_text}, the others {figures.SEED_OTHERS_MEDIAN} %.{_core_flow_sentence(table)}")
+
+
+def _core_flow_sentence(table: pd.DataFrame) -> str:
+    """The share of each seed bed's flow within 0.5 d_p of the axis, finest LBM run, from its radial profile."""
+    from validation.claims import select_runs
+    from validation.study.instances import paper_beds
+
+    parts = []
+    for bed in paper_beds():
+        runs = figures._ok(select_runs(table, bed, "lbm"))
+        if "profile_velocity_ratio" not in runs:
+            continue
+        runs = runs[runs["profile_velocity_ratio"].notna()].sort_values("resolution")
+        if runs.empty:
+            continue
+        finest = runs.iloc[-1]
+        share = figures.axial_core_flow_fraction(finest["profile_velocity_wall_distance_dp"],
+                                                 finest["profile_velocity_ratio"], bed.diameter_ratio)
+        parts.append(f"{bed.diameter_ratio:g}: {100 * share:.1f} % ({100 * (1.0 / bed.diameter_ratio)**2:.1f} %)")
+    if not parts:
+        return ""
+    return (" The share of the flow within 0.5 d_p of the axis (reports.figures.axial_core_flow_fraction, finest "
+            "LBM run; the core's share of the cross-section in brackets), by D/dp: " + ", ".join(parts) + ".")
 
 
 #: Captions that quote numbers are computed from the campaign table they describe.

@@ -39,6 +39,7 @@ __all__ = [
     "bed_profile_figure",
     "bed_correlation_ranking",
     "bed_correlations_against_lbm",
+    "axial_core_flow_fraction",
     "bed_sweep_convergence",
     "bed_resolution_figure",
     "bed_study_convergence",
@@ -609,6 +610,33 @@ def lbm_bed_convergence(table: pd.DataFrame) -> pd.DataFrame | None:
             "finest / extrapolated": study.finest / extrapolated,
         })
     return pd.DataFrame(records) if records else None
+
+
+def axial_core_flow_fraction(wall_distance_dp, superficial_ratio, diameter_ratio: float,
+                             core_radius_dp: float = 0.5) -> float:
+    r"""Fraction of a bed's flow that passes within ``core_radius_dp`` d_p of the tube's axis.
+
+    From a radial profile of the local superficial velocity over U (the records'
+    ``profile_velocity_ratio`` on the annuli of :func:`validation.beds.profiles.radial_bins`,
+    whose centres ``wall_distance_dp`` are in d_p from the wall, the first annulus starting on
+    it): :math:`\sum_k (u_k / U) A_k / (\pi R^2)` over the annuli inside the core, the one
+    that straddles its edge by the part of its area inside (R = D / 2 in d_p).  A packing that
+    leaves a channel open along the axis shows as a core share of the flow far above its
+    share of the area, :math:`(r_c / R)^2`.
+
+    >>> round(axial_core_flow_fraction([0.25, 0.75, 1.25, 1.75, 2.25, 2.75], [1.0] * 6, 6.0), 6)  # plug flow
+    0.027778
+    """
+    centres = np.asarray(wall_distance_dp, dtype=float)
+    ratio = np.asarray(superficial_ratio, dtype=float)
+    radius = 0.5 * float(diameter_ratio)
+    edges = np.zeros(centres.size + 1)
+    for k, centre in enumerate(centres):  # annuli abut: each centre is its edges' midpoint
+        edges[k + 1] = 2.0 * centre - edges[k]
+    outer = radius - edges[:-1]
+    inner = np.maximum(radius - edges[1:], 0.0)
+    inside = np.clip(np.minimum(outer, core_radius_dp) ** 2 - inner ** 2, 0.0, None)
+    return float(np.nansum(ratio * inside) / radius**2)
 
 
 def bed_correlations_against_lbm(table: pd.DataFrame) -> pd.DataFrame | None:

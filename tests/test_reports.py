@@ -352,6 +352,18 @@ def test_the_lbm_bed_study_table_gives_each_bed_its_levels_fit_and_band():
     assert 0 < study.loc[5.2, "band [%]"] < 5
 
 
+def test_the_axial_core_flow_of_poiseuille_flow_in_a_tube():
+    # u / U = 2 (1 - (r / R)^2) on 2000 annuli: the share within a is 2 (a/R)^2 - (a/R)^4
+    ratio, bins = 6.0, 2000
+    width = 0.5 * ratio / bins
+    centres = width * (np.arange(bins) + 0.5)
+    r = 0.5 * ratio - centres
+    profile = 2.0 * (1.0 - (r / (0.5 * ratio)) ** 2)
+    for a in (0.5, 1.3, 3.0):
+        x = a / (0.5 * ratio)
+        assert figures.axial_core_flow_fraction(centres, profile, ratio, a) == pytest.approx(2 * x**2 - x**4, rel=1e-5)
+
+
 def test_the_correlations_are_judged_against_each_bed_s_lbm_band():
     from validation.study.instances import paper_beds
 
@@ -365,8 +377,11 @@ def test_the_correlations_are_judged_against_each_bed_s_lbm_band():
             build.LBM_BED_STUDY_TITLE].iloc[0]["band [%]"]
     # Ergun 1.3 x (outside both), Reichelt 0.5 band off (inside both), Cheng inside at 7.5 only
     cheng = {beds[0]: 1 + 1.5 * bands[beds[0]], beds[3]: 1 - 0.5 * bands[beds[3]]}
+    # plug flow over annuli 0.1 d_p wide at 5.2 (R = 2.6 d_p): the core's share of the flow is its share of the area
+    plug = {"profile_velocity_wall_distance_dp": list(0.05 + 0.1 * np.arange(26)), "profile_velocity_ratio": [1.0] * 26}
     rows = [_row(bed, "lbm", n, permeability=k0 * (1 + 10.0 / n**2), ergun_permeability=1.3 * k_finest[bed],
-                 k_reichelt=(1 + 0.5 * bands[bed]) * k_finest[bed], k_cheng=cheng[bed] * k_finest[bed])
+                 k_reichelt=(1 + 0.5 * bands[bed]) * k_finest[bed], k_cheng=cheng[bed] * k_finest[bed],
+                 **(plug if bed is beds[0] else {}))
             for bed, k0 in series.items() for n in (8, 12, 16, 24)]
     report = build.collect_report(pd.DataFrame(rows), "paper")
     verdicts = dict(report.tables)[build.BED_LBM_VERDICT_TITLE].set_index("correlation")
@@ -376,6 +391,7 @@ def test_the_correlations_are_judged_against_each_bed_s_lbm_band():
     caption = build._caption(build.BED_LBM_VERDICT_TITLE, report.table)
     assert "within the band at every bed: Reichelt;" in caption and "outside at every bed: Ergun." in caption
     assert "Cheng (1 of 2; outside at D/dp = 5.2)" in caption
+    assert "by D/dp: 5.2: 3.7 % (3.7 %)." in caption  # 7.5 has no profile: left out
 
 
 def test_bed_resolution_study_is_drawn_and_tabulated_against_the_fem_on_its_packing():
