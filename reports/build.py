@@ -429,7 +429,7 @@ def _bed_verdict_sentence(table: pd.DataFrame) -> str:
     """The correlations that hold and fail within the LBM's band, beside the seed's finding, from the table."""
     verdicts = figures.bed_correlations_against_lbm(table)
     if verdicts is None:
-        return "This campaign has no LBM resolution study of the seed beds to judge the correlations with."
+        return " This campaign has no LBM resolution study of the seed beds to judge the correlations with."
     by_verdict = verdicts.groupby(verdicts["verdict"].where(verdicts["verdict"].isin(["holds", "fails"]), "some"))
 
     def names(kind: str) -> str:

@@ -469,8 +469,11 @@ def claim_beds_resolved_sph_vs_lbm(table: pd.DataFrame) -> Claim:
     the series do not go on falling: from 24 to 32 voxels per d_p four of the eight rose (by
     0.04-0.43 %), and from 32 to 48 the two beds run there rose (5.2 by 1.17 %, 6.6 by
     0.36 %; converged and independent of the relaxation rate, docs/2026-12-17-lbm.md, "48
-    voxels per d_p"), so the finest tier run may lie about 1 % below the limit, against
-    excesses of 16-35 %.
+    voxels per d_p"), and two other places of the 5.2 bed on the lattice at 48 rose as much, so
+    the rise is not the lattice's scatter.  A fit phi_0 + a1 h + a2 h^2 through 8-48, 12-48 or
+    16-48 puts the 5.2 limit at 1.90-1.94e-12 m^2, 1.7-4.4 % above the finest tier run (docs/2026-12-17-lbm.md,
+    "The 5.2 bed at 48 voxels per d_p, on two more places"): the finest tier run may lie that
+    far below the limit, against excesses of 16-35 %.
     """
     name = "sph-beds-resolved-k-vs-lbm"
     statement = ("Resolved SPH (d_p >= 15.38 h) gives the permeability of the LBM at its finest on the same packing "
@@ -478,7 +481,8 @@ def claim_beds_resolved_sph_vs_lbm(table: pd.DataFrame) -> Claim:
     tolerance = 0.05
     source = ("5 %: the accuracy the SPH bed threshold states (validation.adapters.sph, RUNNERS); nothing is added for "
               "the LBM: its k falls with resolution over 8-24 voxels per d_p, so its error can only make the measured "
-              "excess smaller (beyond 24, k rose again, by up to 1.2 % at 48: docs/2026-12-17-lbm.md)")
+              "excess smaller (beyond 24, k rose again, by up to 1.2 % at 48, and an h + h^2 fit puts the 5.2 limit "
+              "1.7-4.4 % above the finest tier run: docs/2026-12-17-lbm.md)")
     pairs, not_falling, all_rows = [], [], []
     for bed in paper_beds():
         rows, sph = finest_ok(table, bed, "sph", "permeability")
