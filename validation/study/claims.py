@@ -471,9 +471,11 @@ def claim_beds_resolved_sph_vs_lbm(table: pd.DataFrame) -> Claim:
     0.36 %; converged and independent of the relaxation rate, docs/2026-12-17-lbm.md, "48
     voxels per d_p"), and two other places of the 5.2 bed on the lattice at 48 rose as much, so
     the rise is not the lattice's scatter.  A fit phi_0 + a1 h + a2 h^2 through 8-48, 12-48 or
-    16-48 puts the 5.2 limit at 1.90-1.94e-12 m^2, 1.7-4.4 % above the finest tier run (docs/2026-12-17-lbm.md,
-    "The 5.2 bed at 48 voxels per d_p, on two more places"): the finest tier run may lie that
-    far below the limit, against excesses of 16-35 %.
+    16-48 puts the 5.2 limit at 1.90-1.94e-12 m^2, 1.7-4.4 % above the finest tier run, and
+    Bouzidi walls, which converge there at second order from above, extrapolate to
+    1.932-1.936e-12 (docs/2026-12-17-lbm.md, "The 5.2 bed at 48 voxels per d_p, on two more
+    places", "Bouzidi walls on the beds"): the finest tier run may lie about 4 % below the
+    limit, against excesses of 16-35 %.
     """
     name = "sph-beds-resolved-k-vs-lbm"
     statement = ("Resolved SPH (d_p >= 15.38 h) gives the permeability of the LBM at its finest on the same packing "
