@@ -648,8 +648,8 @@ def bed_correlations_against_lbm(table: pd.DataFrame) -> pd.DataFrame | None:
     correlation's k (Ergun and ``WALL_CORRELATIONS``, at the packing's porosity, from the
     finest run's record) is inside when :math:`|k_{corr} / k_{LBM} - 1|` is at most that
     band around the finest LBM k.  One row per correlation: the beds judged, how many are
-    inside, the D/dp of those outside, the range of k_corr / k_LBM, and the verdict: "holds" (inside at every bed),
-    "fails" (outside at every bed) or "n of N".  A correlation inside at every bed is not
+    inside, the D/dp of those outside, the range of k_corr / k_LBM, and the verdict:
+    "holds" (inside at every bed), "fails" (outside at every bed) or "n of N".  A correlation inside at every bed is not
     told apart from the others inside by these runs; one outside at every bed is ruled out
     by more than the LBM's uncertainty.  None without such beds.
 

@@ -548,7 +548,8 @@ class LeastSquaresStudy:
     """Result of :func:`least_squares_uncertainty` (values in the unit of the data).
 
     ``fit``: "power" (order fitted), "p=1", "p=2" or "p=1+2" (orders fixed); ``order``
-    the fitted or fixed p (1 for "p=1+2", its leading term); ``weighted`` whether the kept fit is the weighted one;
+    the fitted or fixed p (1 for "p=1+2", its leading term); ``weighted`` whether the
+    kept fit is the weighted one;
     ``extrapolated`` phi_0; ``finest`` phi_1 and ``fitted_finest`` the fit at h_1;
     ``sigma`` the standard deviation of the fit; ``data_range`` Delta phi;
     ``safety_factor`` F_s; ``uncertainty`` U (absolute) and ``relative_uncertainty``
@@ -623,9 +624,10 @@ def least_squares_uncertainty(h, f, weighted: bool = True) -> LeastSquaresStudy:
        deviation among the fixed-order ones: :math:`\phi_0 + \alpha h^2` and
        :math:`\phi_0 + \alpha h` for :math:`p \ge 2.1`; these and
        :math:`\phi_0 + \alpha_1 h + \alpha_2 h^2` (``fit`` "p=1+2", ``order`` 1, its
-       leading term) for :math:`p < 0.5`, where the data show no single order (a
-       series that turns, as the bed permeabilities at 24-48 voxels per d_p do).  Where no
-       power law can be fitted at all, the :math:`p < 0.5` set.
+       leading term) for :math:`p < 0.5`, where two error terms of different order may
+       both matter.  Where no power law can be fitted at all, the :math:`p < 0.5` set.
+       (A series that turns, as the half-way bed permeabilities at 24-48 voxels per d_p
+       do, is fitted as a step, p far above 2.1, not as a low order.)
     3. :math:`\sigma = \sqrt{\sum n w_i (\phi_i - \phi_{fit}(h_i))^2 / (n - m)}`
        (:math:`m` fitted parameters; :math:`w_i = 1/n` without weights),
        :math:`\Delta\phi = (\phi_{max} - \phi_{min}) / (n - 1)`,
