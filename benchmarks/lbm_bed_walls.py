@@ -38,12 +38,13 @@ def main():
     from reference.lbm import LBMUnstable, lbm_packed_tube
     from validation.beds.geometry import case_packing
     from validation.convergence import least_squares_uncertainty
-    from validation.study.instances import paper_beds
+    from validation.study.instances import paper_bed
 
-    beds = {bed.diameter_ratio: bed for bed in paper_beds()}
-    if args.diameter_ratio not in beds:
-        parser.error(f"diameter_ratio must be one of {sorted(beds)}, got {args.diameter_ratio}")
-    packing, note = case_packing(beds[args.diameter_ratio])
+    try:
+        bed = paper_bed(args.diameter_ratio)
+    except ValueError as error:
+        parser.error(str(error))
+    packing, note = case_packing(bed)
     porosity = packing.porosity()
     print(f"D/d_p = {args.diameter_ratio}: {packing.n_spheres} spheres, {note}, porosity {porosity:.5f}", flush=True)
 

@@ -66,13 +66,12 @@ def _reference_without_the_fem():
 
 def write_packings(folder):
     from validation.beds.geometry import case_packing
-    from validation.study.instances import paper_beds
+    from validation.study.instances import paper_bed
 
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    beds = {bed.diameter_ratio: bed for bed in paper_beds()}
     for name, (ratio, _) in BEDS.items():
-        packing, note = case_packing(beds[ratio])
+        packing, note = case_packing(paper_bed(ratio))
         packing.to_csv(folder / f"{name}.csv")
         print(f"{folder / f'{name}.csv'}: {packing.n_spheres} spheres, {note}")
 

@@ -44,6 +44,7 @@ __all__ = [
     "STEADY_CHANNEL",
     "long_beds",
     "paper_beds",
+    "paper_bed",
     "seed_re_sweep",
 ]
 
@@ -160,6 +161,18 @@ def paper_beds() -> tuple[PackedBed, ...]:
     """The seed's eight beds (D/dp = SEED_DIAMETER_RATIOS), at BED_SUPERFICIAL_VELOCITY."""
     return tuple(PackedBed(diameter_ratio=r, superficial_velocity=BED_SUPERFICIAL_VELOCITY)
                  for r in SEED_DIAMETER_RATIOS)
+
+
+def paper_bed(diameter_ratio: float) -> PackedBed:
+    """The seed bed of :func:`paper_beds` at ``diameter_ratio``; ValueError naming the seed's ratios otherwise.
+
+    >>> paper_bed(15.1).diameter_ratio
+    15.1
+    """
+    for bed in paper_beds():
+        if bed.diameter_ratio == diameter_ratio:
+            return bed
+    raise ValueError(f"diameter_ratio must be one of the seed's {list(SEED_DIAMETER_RATIOS)}, got {diameter_ratio}")
 
 
 #: Levels of the resolved SPH sweep over the seed's beds, as fractions of the resolution that
