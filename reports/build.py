@@ -65,6 +65,7 @@ from reports.document import (  # noqa: E402
     outline,
     table_block,
 )
+from validation.adapters.lbm import BED_WALL  # noqa: E402
 from validation.backends import BACKENDS, supports, unavailable_reason  # noqa: E402
 from validation.cache import code_version, default_cache_dir, git_commit  # noqa: E402
 from validation.campaign import LOG_NAME, THREADS_PER_RUN, campaign_executor, campaign_log, run_campaign  # noqa: E402
@@ -256,6 +257,9 @@ BED_STUDY_TITLE = "Packed-bed resolution study: SPH against FEM on one packing"
 BED_SWEEP_TITLE = "Packed beds: the SPH sweep's three finest levels against the LBM on the same packings"
 LBM_BED_STUDY_TITLE = "Packed beds: the LBM's resolution study per seed bed"
 BED_LBM_VERDICT_TITLE = "Packed beds: the correlations within the LBM's uncertainty"
+#: the LBM beds' wall rule, in words (validation.adapters.lbm.BED_WALL)
+_LBM_BED_WALL_WORDS = {"bouzidi": "Bouzidi's interpolated walls at omega = 1",
+                       "bounce-back": "half-way bounce-back walls"}[BED_WALL]
 CAPTIONS.update({
     BED_PERMEABILITY_TITLE: (
         "SPH permeability k = mu U / (dP/L) of the steady run (validation.adapters.sph_bed; fixed particles and no "
@@ -282,7 +286,7 @@ CAPTIONS.update({
         "|k_correlation - k| / k over the beds of the sweep, k from SPH (finest run per bed) and, in their own "
         "rows, from the FEM on the same packings (validation.adapters.fem.fem_packed_bed: spheres shrunk by 1 %, "
         "which reference.bed measures to raise k by ~11 %, and a mesh error of a few %) and from the LBM on the "
-        "same packings (spheres not shrunk, half-way walls; docs/2026-12-17-lbm.md). The seed's columns are "
+        f"same packings (spheres not shrunk, {_LBM_BED_WALL_WORDS}; docs/2026-12-17-lbm.md). The seed's columns are "
         "its SPH against its tomography beds. Where the SPH is under-resolved (see the resolution study) its "
         "rows measure the SPH error as much as the correlations'; the FEM rows are the better-resolved "
         "comparison, over the D/dp they cover. In the Darcy limit Mehta-Hawley's and Reichelt's permeabilities "
@@ -303,7 +307,7 @@ CAPTIONS.update({
         "judges; the Richardson values are where the SPH's own levels say it converges, to be read with "
         "their GCI. Rows appear only for beds with three SPH runs or more."),
     LBM_BED_STUDY_TITLE: (
-        "Per seed bed (the case packings, 2.2 d_p, spheres whole, half-way bounce-back walls), the LBM's levels in "
+        f"Per seed bed (the case packings, 2.2 d_p, spheres whole, {_LBM_BED_WALL_WORDS}), the LBM's levels in "
         "voxels per d_p as the lattice realised them, k at each, and the uncertainty of the finest: with four "
         "levels or more the least-squares procedure of Eca & Hoekstra (2014; validation.convergence."
         "least_squares_uncertainty: a power law fitted to all levels, its order kept in 0.5-2.1 with safety "

@@ -79,7 +79,7 @@ def _example_bed(**options):
 
     packing = packing_from_csv(EXAMPLE_BED)
     return lbm_packed_tube(0.5 * packing.tube_diameter, packing.length, packing.centres, packing.radii, 8,
-                           wall="bounce-back", **FREE, **options).lbm
+                           **{"wall": "bounce-back", **FREE, **options}).lbm
 
 
 def test_anderson_gives_the_time_stepped_bed_permeability_in_fewer_steps(lbm_available):
@@ -99,6 +99,27 @@ def test_anderson_gives_the_time_stepped_bed_permeability_in_fewer_steps(lbm_ava
     assert mixed.check_interval % 2 == 1 and mixed.flow_history
 
 
+def test_anderson_with_bouzidi_walls_gives_the_time_stepped_permeability(lbm_available):
+    # The example bed, 8 voxels per d_p, Bouzidi walls at omega = 1. Those walls leak mass,
+    # a mode a step leaves alone; the mixing projects each image back to the first mass
+    # (reference.lbm.solver._anderson_steady). Without the projection the mixing ran along
+    # that mode (the mass of a sphere in a tube changed by -7.6e5 times itself). Bound on k
+    # as in the half-way test above, 5e-6; measured 1.2e-7 (on the seed case packings at
+    # 8-24 voxels per d_p at most 2e-6: docs/2026-12-17-lbm.md, "Anderson mixing for Bouzidi
+    # walls"). Steps: measured 567 against 2668; half are allowed. The drift reported is the
+    # mass the walls changed, summed over the strides: per step it is the steady flow's leak,
+    # which time stepping shows too (measured 7.34e-7 against 7.04e-7 per step; -5.4e-7
+    # against -5.3e-7 on the 6.6 case packing); a projection of the wrong sign or size
+    # would change it. 20 % allows the time-stepped run's start-up, whose leak differs.
+    options = dict(wall="bouzidi", omega_even=1.0, max_mass_drift=1e-2)
+    stepped = _example_bed(steady_solver="time-stepping", **options)
+    mixed = _example_bed(steady_solver="anderson", **options)
+    assert mixed.permeability == pytest.approx(stepped.permeability, rel=5e-6)
+    assert mixed.steps < 0.5 * stepped.steps, (mixed.steps, stepped.steps)
+    leak, stepped_leak = mixed.mass_drift / mixed.steps, stepped.mass_drift / stepped.steps
+    assert leak == pytest.approx(stepped_leak, rel=0.2), (leak, stepped_leak)
+
+
 def test_a_capped_anderson_run_is_not_steady(lbm_available):
     from reference.lbm import LBMNotSteady
 
@@ -110,7 +131,6 @@ def test_a_capped_anderson_run_is_not_steady(lbm_available):
     (dict(steady_solver="newton"), "steady_solver"),
     (dict(steady_solver="anderson", anderson_memory=0), "anderson_memory"),
     (dict(steady_solver="anderson", anderson_stride=20), "anderson_stride"),
-    (dict(steady_solver="anderson", wall="bouzidi"), "bounce-back"),
 ])
 def test_bad_steady_options_are_refused_before_the_run(options, match):
     from reference.lbm import Solids, solve_lbm

@@ -324,8 +324,17 @@ PACKED_TUBE_VISCOSITY_COEFFICIENT = 0.035
 #: the range of omega_even a packed tube is run at (nu_lu 0.5 ... 0.0185)
 PACKED_TUBE_OMEGA_RANGE = (0.5, 1.8)
 #: how a packed tube reaches steady state (:func:`reference.lbm.solve_lbm`, ``steady_solver``):
-#: its slow pressure modes, ~nu (D/d_p)^2 steps, are what Anderson mixing removes
+#: its slow pressure modes, ~nu (D/d_p)^2 steps, are what Anderson mixing removes (with any
+#: wall: an interpolated wall's mass leak is projected out)
 PACKED_TUBE_STEADY_SOLVER = "anderson"
+#: omega_even of a packed tube with interpolated (Bouzidi) walls: one rate at every resolution,
+#: because their k moves with it.  On the D/d_p = 5.2 case packing, the relaxation-rate schedule
+#: (omega 1.50 / 1.35 / 1.22 / 1.01 at 8 / 12 / 16 / 24 voxels per d_p) gave k 2.214 / 2.095 /
+#: 2.046 / 2.011e-12 m^2, against 2.619 / 2.266 / 2.113 / 2.013e-12 at omega = 1 (15 % apart at
+#: 8, 0.1 % at 24, where the rates meet): the schedule would mix two discretisation errors in one
+#: series.  At omega = 1 the series converges monotonically at second order
+#: (docs/2026-12-17-lbm.md, "Bouzidi walls on the beds", "Anderson mixing for Bouzidi walls").
+PACKED_TUBE_INTERPOLATED_WALL_OMEGA = 1.0
 
 
 def packed_tube_relaxation_rate(diameter_ratio, voxels_per_diameter):
@@ -370,13 +379,14 @@ def lbm_packed_tube(tube_radius, length, centres, radii, voxels_per_diameter,
     lattice, the contacts just close).  The box spans |x|, |y| <= R plus at least
     one solid layer; the spheres' periodic images along z are included.
 
-    Resolution (measured 2026-12-17 on the harness's D/d_p = 5.2 packing, 52 spheres):
-    k = 2.41 / 2.00 / 1.86 / 1.77e-12 m^2 with Bouzidi walls and 1.93 / 1.71 / 1.64 /
-    1.62e-12 with half-way bounce-back at 8 / 12 / 16 / 24 voxels per d_p, against
-    ~1.65e-12 from the FEM extrapolated to touching spheres: bounce-back converges
-    faster in a bed (pass ``wall="bounce-back"``), Bouzidi is still 9 % above it at 24;
-    the spread of the two is a fair error bar (``docs/2026-12-17-lbm.md``).  Bouzidi's
-    mass drift exceeds the default ``max_mass_drift`` (1e-3) at 8 voxels per d_p.
+    Resolution (measured on the seed's D/d_p = 5.2 case packing, 2.2 d_p, one place;
+    ``docs/2026-12-17-lbm.md``, "Bouzidi walls on the beds"): with Bouzidi walls at omega = 1,
+    k = 2.619 / 2.266 / 2.113 / 2.013 / 1.982 / 1.959e-12 m^2 at 8 / 12 / 16 / 24 / 32 / 48
+    voxels per d_p, monotone at order 2.0 towards 1.94e-12; with half-way bounce-back
+    (``wall="bounce-back"``) 2.147 / 1.978 / 1.892 / 1.864 / 1.858 / 1.879e-12, a series
+    that turns below that limit.  Bouzidi's mass drift exceeds the default
+    ``max_mass_drift`` (1e-3) at 8 voxels per d_p when time-stepped (1.9e-3; 4.2e-4 in the
+    fewer steps of Anderson mixing).
 
     ``positions`` > 1: the mean over that many places of the whole bed (tube and spheres)
     on the lattice, the lattice moved by :func:`lattice_offsets` (``position_seed``) of a
@@ -385,11 +395,13 @@ def lbm_packed_tube(tube_radius, length, centres, radii, voxels_per_diameter,
     smooth discretisation error: at D/d_p = 5.2 (2.2 d_p) and 16 voxels per d_p four places
     span 1.85-1.90e-12 (docs/2026-12-17-lbm.md, "Beds on shifted lattices").
 
-    ``omega_even`` None (default): :func:`packed_tube_relaxation_rate` for this D/d_p and
-    resolution, which reaches steady state in 3-9 times fewer time steps than omega = 1.
+    ``omega_even`` None (default): with half-way walls :func:`packed_tube_relaxation_rate`
+    for this D/d_p and resolution, which reaches steady state in 3-9 times fewer time steps
+    than omega = 1 and leaves k alone; with interpolated walls
+    :data:`PACKED_TUBE_INTERPOLATED_WALL_OMEGA`, whose k depends on the rate.
     ``steady_solver`` None (default): :data:`PACKED_TUBE_STEADY_SOLVER` (Anderson mixing,
-    2.1-3.1 times fewer steps again; see :func:`reference.lbm.solve_lbm`) with half-way
-    walls, which it needs, and time stepping with the others.
+    2.1-3.1 times fewer steps than time stepping with half-way walls, 4.7-10 with Bouzidi's;
+    see :func:`reference.lbm.solve_lbm`).
     """
     centres = np.asarray(centres, dtype=float)
     radii = np.broadcast_to(np.asarray(radii, dtype=float), (len(centres),))
@@ -405,10 +417,12 @@ def lbm_packed_tube(tube_radius, length, centres, radii, voxels_per_diameter,
     solids = Solids(centres=centres, radii=radii, tube_radius=tube_radius, tube_axis=2,
                     tube_centre=(0.0, 0.0))
     if omega_even is None:
-        omega_even = packed_tube_relaxation_rate(2.0 * tube_radius / d_p, d_p / dx)
+        if solver_options.get("wall", DEFAULT_WALL) == "bounce-back":
+            omega_even = packed_tube_relaxation_rate(2.0 * tube_radius / d_p, d_p / dx)
+        else:
+            omega_even = PACKED_TUBE_INTERPOLATED_WALL_OMEGA
     if steady_solver is None:
-        wall = solver_options.get("wall", DEFAULT_WALL)
-        steady_solver = PACKED_TUBE_STEADY_SOLVER if wall == "bounce-back" else "time-stepping"
+        steady_solver = PACKED_TUBE_STEADY_SOLVER
     tube_area = math.pi * tube_radius**2
     superficial, porosity = [], []
     for offset in offsets:

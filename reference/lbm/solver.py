@@ -489,7 +489,7 @@ ANDERSON_WINDOW = 0.25
 
 
 def _anderson_steady(step, dh, fluid, stencil, flow_axis, force_lu, tolerance, max_steps, memory, stride,
-                     progress, shape):
+                     progress, shape, weights=None):
     """Run ``step`` to its steady state by Anderson mixing of ``stride`` steps at a time.
 
     The fixed point sought is that of G = S^stride, S one lattice step, over the fluid
@@ -508,8 +508,18 @@ def _anderson_steady(step, dh, fluid, stencil, flow_axis, force_lu, tolerance, m
     final value over 400 steps), and a wave's crest changes by 1e-8 per stride. Over a
     fixed fraction of the run, as in the time-stepped test's log-time view, a wave must
     have died out (docs/2026-12-17-lbm.md, "Steady state by Anderson mixing").
+    ``weights`` (the lattice weights w_i) is for walls that do not conserve mass
+    (interpolated bounce-back): the total mass is a mode a step leaves alone (eigenvalue
+    1), which the mixing minimising the residual cannot fix, so a wall that leaks a little
+    every stride drives the mixing along it (a sphere in a tube, Bouzidi walls, unprojected:
+    the mass changed by -7.6e5 times itself).  Each image is therefore projected back to
+    the first iterate's mass, g_i -= w_i (M(g) - M_0) / n_fluid in every fluid cell: a
+    uniform density shift, which in the incompressible equilibrium (rho_0 = 1) moves no
+    velocity, and which interpolated bounce-back maps to itself (its coefficients sum to 1),
+    so the mixing seeks the fixed point of the projected map.  The mass the walls changed,
+    summed over the strides, is returned relative to the fluid's (the result's ``mass_drift``).
     Returns (steps, loop seconds, stride, the relative range of Q over the window,
-    history, the last residual relative to the first stride's).
+    history, the last residual relative to the first stride's, that mass change).
     """
     # The state is (19, fluid cells), each row gathered from its direction's block of the
     # PDF array with flat indices: lbmpy stores the PDFs as structure of arrays (fzyx: x
@@ -542,6 +552,7 @@ def _anderson_steady(step, dh, fluid, stencil, flow_axis, force_lu, tolerance, m
 
     axis_velocities = stencil[:, flow_axis]
     x = pdfs().ravel()
+    mass_zero, leaked = float(x.sum()), 0.0
     # the hydrodynamic moments (density, momentum) of the residual, which the mixing minimises
     moments = np.column_stack([np.ones(len(stencil)), stencil])
     mixing = AndersonMixing(x.size, memory, residual_size=n_fluid * moments.shape[1])
@@ -557,6 +568,11 @@ def _anderson_steady(step, dh, fluid, stencil, flow_axis, force_lu, tolerance, m
             g = pdfs().ravel()
             if not np.all(np.isfinite(g)):
                 raise LBMUnstable(f"non-finite PDFs after {steps} steps")
+            if weights is not None:
+                # (zero-centred or not, a cell's mass is the sum of its PDFs up to a constant)
+                leak = float(g.sum()) - mass_zero
+                g = (g.reshape(-1, n_fluid) - np.asarray(weights)[:, None] * (leak / n_fluid)).ravel()
+                leaked += leak / n_fluid
             flow = float((axis_velocities @ g.reshape(-1, n_fluid)).sum()) - 0.5 * force_lu[flow_axis] * n_fluid
             history.steps.append(steps)
             history.flows.append(flow)
@@ -571,7 +587,7 @@ def _anderson_steady(step, dh, fluid, stencil, flow_axis, force_lu, tolerance, m
                 bar.update(stride)
                 bar.set_postfix(flow_range=f"{spread:.1e}", residual=f"{relative:.1e}", refresh=False)
             if len(history.flows) >= ANDERSON_MIN_STRIDES and spread < tolerance:
-                return steps, loop_time, stride, spread, history, relative
+                return steps, loop_time, stride, spread, history, relative, leaked
             if steps >= max_steps:
                 raise LBMNotSteady(f"Anderson: flow rate still moving by {spread:.2e} over the last quarter of the run "
                                    f"after {steps} steps (tolerance {tolerance:g}); raise max_steps")
@@ -691,11 +707,14 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         ``anderson_memory`` earlier strides mixed in, the residual measured on the
         density and momentum of the cells; steady when the flow rate stayed within
         ``tolerance`` over the last quarter of the run (``ANDERSON_WINDOW``).  With
-        half-way walls only (``wall="bounce-back"``, which conserve mass exactly: the
-        mixing cannot see the total mass, so a wall that leaks it drifts).  Measured on
-        the seed beds against time stepping: see ``docs/2026-12-17-lbm.md``, "Steady
-        state by Anderson mixing".  It also removes the period-2 mode (the result's
-        ``step_alternation`` ~1e-8), whose mean the time-stepped result reads.
+        interpolated walls, which leak mass a little every step, each stride's image is
+        projected back to the initial mass (a uniform density shift, which moves no
+        velocity; :func:`_anderson_steady`), and ``mass_drift`` is the mass the walls
+        changed over the strides.  Measured on the seed beds against time stepping:
+        ``docs/2026-12-17-lbm.md``, "Steady state by Anderson mixing" (half-way walls) and
+        "Anderson mixing for Bouzidi walls" (the same k to 1e-5, 5-8 times fewer steps).
+        It also removes the period-2 mode (the result's ``step_alternation`` ~1e-8),
+        whose mean the time-stepped result reads.
     anderson_memory : int
         Earlier strides mixed in (>= 1); each costs two copies of the fluid PDFs.
     anderson_stride : int or None
@@ -732,12 +751,6 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         raise ValueError(f"target must be one of {TARGETS}, got {target!r}")
     if steady_solver not in STEADY_SOLVERS:
         raise ValueError(f"steady_solver must be one of {STEADY_SOLVERS}, got {steady_solver!r}")
-    if steady_solver == "anderson" and wall != "bounce-back":
-        # the total mass is a mode a step leaves alone (eigenvalue 1), which the mixing
-        # cannot see; interpolated walls leak mass a little every step, and the mixing
-        # then extrapolates along that mode (a sphere in a tube, Bouzidi walls: the mass
-        # changed by -7.6e5 times itself)
-        raise ValueError(f"steady_solver='anderson' needs wall='bounce-back' (exact mass), got wall={wall!r}")
     if steady_solver == "anderson" and not (isinstance(anderson_memory, int) and anderson_memory >= 1):
         raise ValueError(f"anderson_memory must be a whole number >= 1, got {anderson_memory!r}")
     if anderson_stride is not None and not (isinstance(anderson_stride, int) and anderson_stride >= 1
@@ -865,9 +878,15 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         # minus F/2.  The getter adds +F/2 to it, which was measured here as a uniform
         # offset of exactly F in plane Poiseuille flow.
         pdfs = np.asarray(dh.gather_array(step.pdf_array_name, ghost_layers=False))
-        rho = pdfs.sum(axis=-1) + background  # zero-centred PDFs store f - w
-        u = pdfs @ stencil - 0.5 * force_lu
-        return u.reshape(shape + (dim,)), rho.reshape(shape)
+        # Solid cells hold no fluid: the walls' kernel writes only the links fluid cells
+        # read, and the cells beside a non-periodic box face keep whatever the temporary
+        # PDF array was allocated with (once "invalid value encountered in matmul").
+        # So the moments are formed over the fluid cells only, and are 0 in the solid.
+        in_fluid = pdfs[fluid]
+        u, rho = np.zeros(shape + (dim,)), np.zeros(shape)
+        rho[fluid] = in_fluid.sum(axis=-1) + background  # zero-centred PDFs store f - w
+        u[fluid] = in_fluid @ stencil - 0.5 * force_lu
+        return u, rho
 
     def two_step_fields():
         # The mean of two successive steps.  A packed tube with half-way walls carries a
@@ -888,16 +907,18 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         return 0.5 * (u_now + u_next), 0.5 * (rho_now + rho_next), elapsed, 0.5 * (q_now + q_next), alternation
 
     if steady_solver == "anderson":
-        steps, loop_time, interval, change, monitor, fixed_point_residual = _anderson_steady(
+        # interpolated walls leak mass, which the mixing projects back (_anderson_steady)
+        weights = None if wall == "bounce-back" else np.array(step.method.weights, dtype=float)
+        steps, loop_time, interval, change, monitor, fixed_point_residual, leaked = _anderson_steady(
             step, dh, fluid, stencil, flow_axis, force_lu, tolerance, max_steps, anderson_memory,
-            anderson_stride or (2 * (check_interval // 2) + 1), progress, shape)
+            anderson_stride or (2 * (check_interval // 2) + 1), progress, shape, weights)
         u, rho, elapsed, flow, alternation = two_step_fields()
         loop_time += elapsed
         speed_max = float(np.sqrt((u[fluid]**2).sum(axis=1)).max())
         if speed_max > 0.1:
             raise LBMUnstable(f"max lattice speed {speed_max:.3g} > 0.1 after {steps} steps (Mach limit)")
     else:
-        fixed_point_residual = math.nan
+        fixed_point_residual, leaked = math.nan, 0.0
         monitor = SteadyStateMonitor(tolerance=tolerance, interval=max(2, check_interval))
         steps = 0
         loop_time = 0.0
@@ -937,7 +958,7 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
                 bar.close()
 
 
-    mass_drift = float(rho[fluid].sum() / n_fluid - 1.0)
+    mass_drift = leaked + float(rho[fluid].sum() / n_fluid - 1.0)
     if abs(mass_drift) > max_mass_drift:
         raise LBMUnstable(f"total fluid mass changed by {mass_drift:.2e} (relative), "
                           f"more than max_mass_drift = {max_mass_drift:g}; interpolated walls "

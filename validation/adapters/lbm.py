@@ -6,17 +6,15 @@ smaller side or the pipe diameter. Stokes flow is linear in the driving, so ever
 is solved at a unit body force density and scaled to the case's velocity, as the FEM
 does (K and F/(mu U) do not depend on Re). The plane channel is steady only.
 
-Walls: interpolated bounce-back (Bouzidi) for the arrays and channels, where it
+Walls: interpolated bounce-back (Bouzidi) for the arrays, channels and beds, where it
 converges monotonically (the centred sphere at c = pi/48: K -1.72 / -1.12 / -0.53 / -0.32 %
 at 8 / 12 / 16 / 24 voxels per diameter, against +4.1 / +2.2 / +3.0 / +1.1 % with
 half-way bounce-back; an array's drag is the mean over ARRAY_LATTICE_POSITIONS places of
-the solid on the lattice, because one place scatters); half-way bounce-back in beds, where it converges faster (D/dp =
-5.2: k 1.93 / 1.71 / 1.64 / 1.62e-12 m^2 at 8-24 per d_p, Bouzidi 2.41 / 2.00 / 1.86 /
-1.77e-12: docs/2026-12-17-lbm.md). A bed is the packing the FEM meshes
-(:func:`validation.beds.geometry.case_packing`), spheres not shrunk, run at the relaxation
-rate of :func:`reference.lbm.cases.packed_tube_relaxation_rate` (3-6 times fewer steps than
-omega = 1, k within 0.2 %: docs/2026-12-17-lbm.md, "Steady state of a bed"). A random array
-is the packing of :func:`validation.beds.periodic.case_periodic_packing`.
+the solid on the lattice, because one place scatters). A bed is the packing the FEM meshes
+(:func:`validation.beds.geometry.case_packing`), spheres not shrunk, with BED_WALL walls at
+omega_even = 1 (:data:`reference.lbm.cases.PACKED_TUBE_INTERPOLATED_WALL_OMEGA`), steadied by
+Anderson mixing. A random array is the packing of
+:func:`validation.beds.periodic.case_periodic_packing`.
 """
 
 from __future__ import annotations
@@ -185,12 +183,22 @@ def _pipe(case: Pipe, resolution: float) -> dict[str, Any]:
     return _channel_record(result, "lbm-pipe")
 
 
+#: The wall rule of packed beds, chosen by measurement (docs/2026-12-17-lbm.md, "Bouzidi walls
+#: on the beds", "Anderson mixing for Bouzidi walls"). On the D/dp = 5.2 case packing, half-way
+#: bounce-back gave k 2.147 / 1.978 / 1.892 / 1.864 / 1.858 / 1.879e-12 m^2 at 8 / 12 / 16 / 24 /
+#: 32 / 48 voxels per d_p: a series that turns, so that its finest runs lie 3-4 % below the
+#: limit and a least-squares band over 8-24 cannot tell. Bouzidi at omega = 1 gave 2.619 /
+#: 2.266 / 2.113 / 2.013 / 1.982 / 1.959e-12, monotone at order 2.0 (Eca & Hoekstra over 8-48:
+#: p 2.04, extrapolated 1.940e-12, the limit the half-way series' h + h^2 fit points to).
+BED_WALL = "bouzidi"
+
+
 def _packed_bed(case: PackedBed, resolution: float) -> dict[str, Any]:
     packing, note = case_packing(case)
     dp = packing.mean_particle_diameter
     porosity = packing.porosity()
     result = _lbm().lbm_packed_tube(0.5 * packing.tube_diameter, packing.length, packing.centres, packing.radii,
-                                    resolution, viscosity=case.viscosity, wall="bounce-back", progress=show_progress(),
+                                    resolution, viscosity=case.viscosity, wall=BED_WALL, progress=show_progress(),
                                     **_execution(), max_memory_bytes=memory_limit_bytes())
     save_fields(result.lbm, "lbm-packed-bed")
     k = float(result.permeability)
