@@ -335,6 +335,13 @@ PACKED_TUBE_STEADY_SOLVER = "anderson"
 #: series.  At omega = 1 the series converges monotonically at second order
 #: (docs/2026-12-17-lbm.md, "Bouzidi walls on the beds", "Anderson mixing for Bouzidi walls").
 PACKED_TUBE_INTERPOLATED_WALL_OMEGA = 1.0
+#: Earlier strides the Anderson mixing of a packed tube keeps (``solve_lbm``'s
+#: ``anderson_memory``).  At omega = 1 the pressure mode of a wide tube is slow (t_p ~ nu
+#: (D/d_p)^2, :func:`packed_tube_relaxation_rate`), and eight strides did not span it: the
+#: D/d_p = 15.1 bed at 8 voxels per d_p, Bouzidi walls, took 4935 steps with 8 and 1827 with
+#: 16 (half-way walls at omega = 1 and 8: 3654), k the same to 1e-6
+#: (docs/2026-12-17-lbm.md, "Anderson mixing for Bouzidi walls").
+PACKED_TUBE_ANDERSON_MEMORY = 16
 
 
 def packed_tube_relaxation_rate(diameter_ratio, voxels_per_diameter):
@@ -423,6 +430,7 @@ def lbm_packed_tube(tube_radius, length, centres, radii, voxels_per_diameter,
             omega_even = PACKED_TUBE_INTERPOLATED_WALL_OMEGA
     if steady_solver is None:
         steady_solver = PACKED_TUBE_STEADY_SOLVER
+    solver_options.setdefault("anderson_memory", PACKED_TUBE_ANDERSON_MEMORY)
     tube_area = math.pi * tube_radius**2
     superficial, porosity = [], []
     for offset in offsets:

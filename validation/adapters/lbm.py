@@ -53,9 +53,10 @@ __all__ = ["LBMBackend", "RUNNERS", "estimate_memory_bytes"]
 #: Bytes per lattice cell of a D3Q19 double-precision run with two PDF grids and its fields
 #: (reference.lbm.solver.bytes_per_cell(3)), used before lbmpy is imported.
 BYTES_PER_CELL_3D = 417.0
-#: Bytes per fluid cell of the Anderson mixing that steadies a packed bed, eight strides of
-#: history (reference.lbm.solver.anderson_bytes_per_fluid_cell(3, 8)), used before lbmpy is imported.
-ANDERSON_BYTES_PER_FLUID_CELL_3D = 2296.0
+#: Bytes per fluid cell of the Anderson mixing that steadies a packed bed, sixteen strides of
+#: history (reference.lbm.solver.anderson_bytes_per_fluid_cell(3, 16), the memory
+#: reference.lbm.cases.PACKED_TUBE_ANDERSON_MEMORY), used before lbmpy is imported.
+ANDERSON_BYTES_PER_FLUID_CELL_3D = 3768.0
 
 
 def _lbm():
@@ -191,6 +192,14 @@ def _pipe(case: Pipe, resolution: float) -> dict[str, Any]:
 #: 2.266 / 2.113 / 2.013 / 1.982 / 1.959e-12, monotone at order 2.0 (Eca & Hoekstra over 8-48:
 #: p 2.04, extrapolated 1.940e-12, the limit the half-way series' h + h^2 fit points to).
 BED_WALL = "bouzidi"
+#: The mass drift a bed run may show (reference.lbm.solve_lbm, max_mass_drift): the mass Bouzidi's
+#: walls change, summed over the run's strides, which the Anderson mixing projects out as a uniform
+#: density shift that moves no velocity. At 8 voxels per d_p it is 4.2e-4 (D/dp = 5.2), -5.2e-4 (6.6)
+#: and 2.7e-3 (15.1), falling to 1e-5 or less from 16 on; the time-stepped runs, which keep the drift,
+#: gave the same k to 2e-6 at drifts of 1.9e-3 and -3.4e-3 (docs/2026-12-17-lbm.md, "Anderson mixing
+#: for Bouzidi walls"). A wall that fails, as one-cell gaps did before their fallback (+10 % of
+#: the mass), still stops the run.
+BED_MAX_MASS_DRIFT = 1e-2
 
 
 def _packed_bed(case: PackedBed, resolution: float) -> dict[str, Any]:
@@ -199,7 +208,8 @@ def _packed_bed(case: PackedBed, resolution: float) -> dict[str, Any]:
     porosity = packing.porosity()
     result = _lbm().lbm_packed_tube(0.5 * packing.tube_diameter, packing.length, packing.centres, packing.radii,
                                     resolution, viscosity=case.viscosity, wall=BED_WALL, progress=show_progress(),
-                                    **_execution(), max_memory_bytes=memory_limit_bytes())
+                                    max_mass_drift=BED_MAX_MASS_DRIFT, **_execution(),
+                                    max_memory_bytes=memory_limit_bytes())
     save_fields(result.lbm, "lbm-packed-bed")
     k = float(result.permeability)
     wall_eps, eps_profile = radial_porosity_profile(packing, bin_width=dp / 10.0)
@@ -318,13 +328,14 @@ def estimate_memory_bytes(case: Case, resolution: float) -> float:
     whose history adds ANDERSON_BYTES_PER_FLUID_CELL_3D per fluid cell: pi/4 of the box is
     the tube, and Foumeny's mean porosity (seed eq 7) of it fluid, which lies above the
     packings' (0.39 against 0.359 at D/dp = 15.1: docs/2026-12-17-lbm.md), so the estimate
-    errs high.  At D/dp = 15.1 and 32 voxels per d_p it gives 19.1 GB; the run peaked at 17.6 GB.
+    errs high.  At D/dp = 15.1 and 32 voxels per d_p it gives 26.8 GB (19.1 GB with eight
+    strides of history, where the run peaked at 17.6 GB), at 24 11.4 GB.
 
     >>> round(estimate_memory_bytes(SphereArray(), 16) / 2**20)  # 32^3 cells
     13
     >>> from validation.study.instances import paper_beds
     >>> round(estimate_memory_bytes(paper_beds()[-1], 32) / 1e9, 1)
-    19.1
+    26.8
     """
     cells = _cells(case, resolution)
     if isinstance(case, PackedBed):
