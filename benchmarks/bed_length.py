@@ -10,7 +10,8 @@ order that a long bed does not have.  For each D/d_p, L and packing seed this pr
 sphere count, the packing's mean porosity, the rms difference of its radial porosity
 profile (annuli of d_p / 10) within 3 d_p of the wall from the longest L's profile of the
 same seed and from Mueller's (1992) correlation, and, with ``--lbm-voxels N``, the LBM
-permeability at N voxels per d_p (the ``lbm`` backend, half-way walls), over Ergun's at the
+permeability at N voxels per d_p (the ``lbm`` backend, its bed walls; the study in the doc was
+run with half-way walls, before the beds moved to Bouzidi's), over Ergun's at the
 packing's porosity and over the longest L's k of the same seed.  The LBM is not converged at
 8 voxels per d_p (k falls 9-11 % from 8 to 12: docs/2026-12-17-lbm.md); at one resolution
 its error is nearly common to all L, so k(L) / k(L_max) is what the study reads.

@@ -5,11 +5,12 @@
 Runs :func:`reference.lbm.lbm_packed_tube` on the case packing of the seed bed at that
 D/d_p (:func:`validation.study.instances.paper_beds`, :func:`validation.beds.geometry.
 case_packing`: the packing every backend runs), one centred place, for each wall rule:
-half-way bounce-back as the suite runs beds (the relaxation-rate schedule and Anderson
-mixing, ``lbm_packed_tube``'s defaults with it), and linear interpolated bounce-back
-(Bouzidi et al. 2001) time-stepped at omega_even = 1, since Anderson mixing needs walls that
-conserve mass and an interpolated wall's k moves a little with the relaxation rate
-(docs/2026-12-17-lbm.md, "Relaxation-rate (viscosity) independence").  Prints per level k,
+half-way bounce-back (the relaxation-rate schedule and Anderson mixing, ``lbm_packed_tube``'s
+defaults with it), and linear interpolated bounce-back (Bouzidi et al. 2001) as the suite
+runs beds: omega_even = 1, since an interpolated wall's k moves with the relaxation rate
+(docs/2026-12-17-lbm.md, "Relaxation-rate (viscosity) independence"), and Anderson mixing
+with the walls' mass leak projected out (``lbm_packed_tube``'s defaults for it; the first
+measurements, 2026-12-18, were time-stepped and gave the same k).  Prints per level k,
 voxel porosity against the packing's, steps, mass drift and wall time; then per wall the
 least-squares uncertainty of Eca & Hoekstra (:func:`validation.convergence.
 least_squares_uncertainty`) over the levels given, and the fit phi_0 + a1 h + a2 h^2.
@@ -49,7 +50,7 @@ def main():
     print(f"D/d_p = {args.diameter_ratio}: {packing.n_spheres} spheres, {note}, porosity {porosity:.5f}", flush=True)
 
     for wall in args.walls:
-        options = {} if wall == "bounce-back" else {"omega_even": 1.0, "max_mass_drift": MAX_MASS_DRIFT}
+        options = {} if wall == "bounce-back" else {"max_mass_drift": MAX_MASS_DRIFT}
         levels, values = [], []
         for voxels in args.voxels:
             start = time.perf_counter()

@@ -12,8 +12,9 @@ runs each case with ``target="cpu"`` (``--threads`` OpenMP threads) and ``target
 
 * ``sphere``: the seed's sphere cell (c = pi/48) at 16 voxels per diameter, one lattice
   position, Bouzidi walls, time-stepped: the channels' and arrays' path;
-* ``bed5.2``: the D/d_p = 5.2 seed bed at 16 voxels per d_p, half-way walls, Anderson
-  mixing: the beds' path, with the PDFs brought to the host and back every stride;
+* ``bed5.2``: the D/d_p = 5.2 seed bed at 16 voxels per d_p, Bouzidi walls (the beds' rule,
+  ``validation.adapters.lbm.BED_WALL``), Anderson mixing with the mass projected back: the
+  beds' path, with the PDFs brought to the host and back every stride;
 * ``bed15.1``: the D/d_p = 15.1 seed bed at 24 voxels per d_p (7.1 M cells), the size the
   issue's 20-minute target names; on the CPU it took 761 s on two threads here
   (k = 1.0822e-13 m^2, docs/2026-12-17-lbm.md, "D/d_p = 15.1 at 24 voxels per d_p").
@@ -87,7 +88,7 @@ def run_case(name, target, threads, packings):
 
         packing = packing_from_csv(Path(packings) / f"{name}.csv")
         result = lbm_packed_tube(0.5 * packing.tube_diameter, packing.length, packing.centres, packing.radii,
-                                 BEDS[name][1], wall="bounce-back", n_threads=threads, target=target,
+                                 BEDS[name][1], wall="bouzidi", max_mass_drift=1e-2, n_threads=threads, target=target,
                                  max_memory_bytes=64e9)
     lattice, k = result.lbm, result.permeability
     return {"case": name, "target": target, "k": k, "steps": lattice.steps, "mlups": lattice.mlups,

@@ -452,12 +452,21 @@ def _bed_verdict_sentence(table: pd.DataFrame) -> str:
             f"from its SPH: {seed_text}, the others {figures.SEED_OTHERS_MEDIAN} %.{_core_flow_sentence(table)}")
 
 
+#: A bed whose axial core (0.5 d_p) carries more than this many times its share of the cross-section's
+#: flow is named as having an open axial channel.  On the paper tier's LBM runs the seven beds whose
+#: spheres cross the axis carried 0.1-3.5 % of their flow there, at most their area share, and D/dp = 5.8,
+#: whose packing leaves the axis open by 0.22 d_p, 15.0 % through 3.0 % of the section, five times it
+#: (docs/2026-12-17-lbm.md, "An open axial channel at D/dp = 5.8"); two lies between.
+CHANNEL_FLOW_FACTOR = 2.0
+
+
 def _core_flow_sentence(table: pd.DataFrame) -> str:
-    """The share of each seed bed's flow within 0.5 d_p of the axis, finest LBM run, from its radial profile."""
+    """The share of each seed bed's flow within 0.5 d_p of the axis, finest LBM run, from its radial profile,
+    naming the beds with an open axial channel (CHANNEL_FLOW_FACTOR)."""
     from validation.claims import select_runs
     from validation.study.instances import paper_beds
 
-    parts = []
+    parts, channels = [], []
     for bed in paper_beds():
         runs = figures._ok(select_runs(table, bed, "lbm"))
         if "profile_velocity_ratio" not in runs:
@@ -468,11 +477,20 @@ def _core_flow_sentence(table: pd.DataFrame) -> str:
         finest = runs.iloc[-1]
         share = figures.axial_core_flow_fraction(finest["profile_velocity_wall_distance_dp"],
                                                  finest["profile_velocity_ratio"], bed.diameter_ratio)
-        parts.append(f"{bed.diameter_ratio:g}: {100 * share:.1f} % ({100 * (1.0 / bed.diameter_ratio)**2:.1f} %)")
+        area = (1.0 / bed.diameter_ratio) ** 2  # (0.5 d_p / (D / 2))^2
+        parts.append(f"{bed.diameter_ratio:g}: {100 * share:.1f} % ({100 * area:.1f} %)")
+        if share > CHANNEL_FLOW_FACTOR * area:
+            channels.append(f"{bed.diameter_ratio:g}")
     if not parts:
         return ""
+    flagged = ""
+    if channels:
+        flagged = (f" More than {CHANNEL_FLOW_FACTOR:g} times the core's share, an open axial channel, at D/dp = "
+                   f"{', '.join(channels)}: there a correlation's verdict measures the channel of this packing as much "
+                   "as the correlation.")
     return (" The share of the flow within 0.5 d_p of the axis (reports.figures.axial_core_flow_fraction, finest "
-            "LBM run; the core's share of the cross-section in brackets), by D/dp: " + ", ".join(parts) + ".")
+            "LBM run; the core's share of the cross-section in brackets), by D/dp: " + ", ".join(parts) + "."
+            + flagged)
 
 
 #: Captions that quote numbers are computed from the campaign table they describe.

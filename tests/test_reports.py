@@ -379,9 +379,15 @@ def test_the_correlations_are_judged_against_each_bed_s_lbm_band():
     cheng = {beds[0]: 1 + 1.5 * bands[beds[0]], beds[3]: 1 - 0.5 * bands[beds[3]]}
     # plug flow over annuli 0.1 d_p wide at 5.2 (R = 2.6 d_p): the core's share of the flow is its share of the area
     plug = {"profile_velocity_wall_distance_dp": list(0.05 + 0.1 * np.arange(26)), "profile_velocity_ratio": [1.0] * 26}
+    # at 7.5 (R = 3.75 d_p; annuli 0.1 d_p wide from the wall, so their edges lie at r = 0.05, 0.15, ...)
+    # a channel: u / U = 3 within 0.45 d_p of the axis, 1 beyond, so that the core (0.5 d_p) carries
+    # (3 x 0.45^2 + 0.5^2 - 0.45^2) / 3.75^2 = 4.66 % of the flow, 2.62 times its area share
+    distance = 0.05 + 0.1 * np.arange(38)
+    channel = {"profile_velocity_wall_distance_dp": list(distance),
+               "profile_velocity_ratio": list(np.where(distance > 3.3, 3.0, 1.0))}
     rows = [_row(bed, "lbm", n, permeability=k0 * (1 + 10.0 / n**2), ergun_permeability=1.3 * k_finest[bed],
                  k_reichelt=(1 + 0.5 * bands[bed]) * k_finest[bed], k_cheng=cheng[bed] * k_finest[bed],
-                 **(plug if bed is beds[0] else {}))
+                 **(plug if bed is beds[0] else channel))
             for bed, k0 in series.items() for n in (8, 12, 16, 24)]
     report = build.collect_report(pd.DataFrame(rows), "paper")
     verdicts = dict(report.tables)[build.BED_LBM_VERDICT_TITLE].set_index("correlation")
@@ -391,7 +397,9 @@ def test_the_correlations_are_judged_against_each_bed_s_lbm_band():
     caption = build._caption(build.BED_LBM_VERDICT_TITLE, report.table)
     assert "within the band at every bed: Reichelt;" in caption and "outside at every bed: Ergun." in caption
     assert "Cheng (1 of 2; outside at D/dp = 5.2)" in caption
-    assert "by D/dp: 5.2: 3.7 % (3.7 %)." in caption  # 7.5 has no profile: left out
+    assert "by D/dp: 5.2: 3.7 % (3.7 %), 7.5: 4.7 % (1.8 %)." in caption
+    # plug flow is at its area share and not named; the channel is
+    assert "an open axial channel, at D/dp = 7.5:" in caption
 
 
 def test_bed_resolution_study_is_drawn_and_tabulated_against_the_fem_on_its_packing():

@@ -461,30 +461,24 @@ def claim_beds_resolved_sph_vs_lbm(table: pd.DataFrame) -> Claim:
     k by ~11 % (docs/2026-12-13-fem-bed.md); the LBM keeps them whole, so it is the
     reference the SPH's resolution threshold should have been set against. Measured: the
     ratio k_SPH / k_LBM farthest from 1 over the seed beds with a resolved SPH run and at
-    least two LBM levels, the LBM at its finest. Over the levels the tiers run (8-24 voxels
-    per d_p) every LBM bed series falls with resolution (docs/2026-12-17-lbm.md, "The seed's
-    beds on their case packings", "Four levels per bed, and a fifth"), so its finest run lies
-    above its limit and a ratio above 1 understates the SPH's excess; the note names any
-    series that does not fall, where that reading does not hold.  Beyond the tiers' levels
-    the series do not go on falling: from 24 to 32 voxels per d_p four of the eight rose (by
-    0.04-0.43 %), and from 32 to 48 the two beds run there rose (5.2 by 1.17 %, 6.6 by
-    0.36 %; converged and independent of the relaxation rate, docs/2026-12-17-lbm.md, "48
-    voxels per d_p"), and two other places of the 5.2 bed on the lattice at 48 rose as much, so
-    the rise is not the lattice's scatter.  A fit phi_0 + a1 h + a2 h^2 through 8-48, 12-48 or
-    16-48 puts the 5.2 limit at 1.90-1.94e-12 m^2, 1.7-4.4 % above the finest tier run, and
-    Bouzidi walls, which converge there at second order from above, extrapolate to
-    1.932-1.936e-12 (docs/2026-12-17-lbm.md, "The 5.2 bed at 48 voxels per d_p, on two more
-    places", "Bouzidi walls on the beds"): the finest tier run may lie about 4 % below the
-    limit, against excesses of 16-35 %.
+    least two LBM levels, the LBM at its finest. The LBM beds run with Bouzidi's walls
+    (validation.adapters.lbm.BED_WALL), whose k falls monotonically with resolution at
+    about second order at every level measured (D/dp = 5.2 at 8-48 voxels per d_p, 6.6 at
+    8-32: docs/2026-12-17-lbm.md, "Bouzidi walls on the beds"), so the finest run lies above
+    its limit (at 24 voxels per d_p 3.8 % above the 5.2 limit of 1.94e-12 m^2, on which the
+    half-way and Bouzidi series agree) and a ratio above 1 understates the SPH's excess; the
+    note names any series that does not fall, where that reading does not hold.  (The
+    half-way walls used before turned: their finest tier runs lay 3.7-3.9 % below the 5.2
+    limit, "The 5.2 bed at 48 voxels per d_p, on two more places".)
     """
     name = "sph-beds-resolved-k-vs-lbm"
     statement = ("Resolved SPH (d_p >= 15.38 h) gives the permeability of the LBM at its finest on the same packing "
                  "(spheres whole) within 5 % at every seed bed where both ran")
     tolerance = 0.05
     source = ("5 %: the accuracy the SPH bed threshold states (validation.adapters.sph, RUNNERS); nothing is added for "
-              "the LBM: its k falls with resolution over 8-24 voxels per d_p, so its error can only make the measured "
-              "excess smaller (beyond 24, k rose again, by up to 1.2 % at 48, and an h + h^2 fit puts the 5.2 limit "
-              "1.7-4.4 % above the finest tier run: docs/2026-12-17-lbm.md)")
+              "the LBM: with Bouzidi walls its k falls monotonically with resolution (5.2: 8-48 voxels per d_p, 6.6: "
+              "8-32), so its error can only make the measured excess smaller (the finest tier run lies ~4 % above the "
+              "5.2 limit: docs/2026-12-17-lbm.md, \"Bouzidi walls on the beds\")")
     pairs, not_falling, all_rows = [], [], []
     for bed in paper_beds():
         rows, sph = finest_ok(table, bed, "sph", "permeability")
@@ -536,11 +530,12 @@ def claim_lbm_bed_vs_fem(table: pd.DataFrame) -> Claim:
     """The LBM bed permeability at its finest resolution against the FEM's on the same packing."""
     name = "lbm-bed-k-vs-fem"
     statement = ("LBM permeability of the quick bed's packing (D/dp = 5.2, spheres touching) at its finest "
-                 "resolution lies within 15 % of the FEM's on the same packing (spheres shrunk by 1 %)")
-    tolerance = 0.15
-    source = ("the two estimated errors added: FEM +11 % from the 1 % shrink and >= 2 % from the mesh "
-              "(docs/2026-12-13-fem-bed.md); LBM half-way walls -1.2 % from 16 to 24 voxels per d_p "
-              f"({_LBM_NOTE})")
+                 "resolution lies within 17 % of the FEM's on the same packing (spheres shrunk by 1 %)")
+    tolerance = 0.17
+    source = ("the estimated errors' sizes added, 11 + 2 + 3.8 % rounded up: FEM +11 % from the 1 % shrink and >= 2 % "
+              "from the mesh (docs/2026-12-13-fem-bed.md); LBM Bouzidi walls +3.8 % at 24 voxels per d_p against the "
+              f"limit of their series ({_LBM_NOTE}, \"Bouzidi walls on the beds\"; with half-way walls, -1.2 % from 16 "
+              "to 24, the sum was 15 %)")
     rows, lbm = finest_ok(table, QUICK_BED, "lbm", "permeability")
     fem_rows, fem = finest_ok(table, QUICK_BED, "fem", "permeability")
     read = {"quantity": "permeability", "runs": run_labels(rows, fem_rows)}
