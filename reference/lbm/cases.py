@@ -407,7 +407,7 @@ def lbm_packed_tube(tube_radius, length, centres, radii, voxels_per_diameter,
     than omega = 1 and leaves k alone; with interpolated walls
     :data:`PACKED_TUBE_INTERPOLATED_WALL_OMEGA`, whose k depends on the rate.
     ``steady_solver`` None (default): :data:`PACKED_TUBE_STEADY_SOLVER` (Anderson mixing,
-    2.1-3.1 times fewer steps than time stepping with half-way walls, 4.7-10 with Bouzidi's;
+    2.1-3.1 times fewer steps than time stepping with half-way walls, 3.8-10 with Bouzidi's;
     see :func:`reference.lbm.solve_lbm`).
     """
     centres = np.asarray(centres, dtype=float)

@@ -712,7 +712,7 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         velocity; :func:`_anderson_steady`), and ``mass_drift`` is the mass the walls
         changed over the strides.  Measured on the seed beds against time stepping:
         ``docs/2026-12-17-lbm.md``, "Steady state by Anderson mixing" (half-way walls) and
-        "Anderson mixing for Bouzidi walls" (the same k to 1e-5, 5-8 times fewer steps).
+        "Anderson mixing for Bouzidi walls" (the same k to 2e-6, 3.8-10 times fewer steps).
         It also removes the period-2 mode (the result's ``step_alternation`` ~1e-8),
         whose mean the time-stepped result reads.
     anderson_memory : int

@@ -194,8 +194,8 @@ def _pipe(case: Pipe, resolution: float) -> dict[str, Any]:
 BED_WALL = "bouzidi"
 #: The mass drift a bed run may show (reference.lbm.solve_lbm, max_mass_drift): the mass Bouzidi's
 #: walls change, summed over the run's strides, which the Anderson mixing projects out as a uniform
-#: density shift that moves no velocity. At 8 voxels per d_p it is 4.2e-4 (D/dp = 5.2), -5.2e-4 (6.6)
-#: and 2.7e-3 (15.1), falling to 1e-5 or less from 16 on; the time-stepped runs, which keep the drift,
+#: density shift that moves no velocity. On the paper tier's 48 bed runs it was at most 2.7e-3 (D/dp =
+#: 15.1 at 8 voxels per d_p), 2.1e-4 from 12 on and 3.6e-5 from 16 on; the time-stepped runs, which keep the drift,
 #: gave the same k to 2e-6 at drifts of 1.9e-3 and -3.4e-3 (docs/2026-12-17-lbm.md, "Anderson mixing
 #: for Bouzidi walls"). A wall that fails, as one-cell gaps did before their fallback (+10 % of
 #: the mass), still stops the run.
