@@ -553,6 +553,7 @@ def _anderson_steady(step, dh, fluid, stencil, flow_axis, force_lu, tolerance, m
     axis_velocities = stencil[:, flow_axis]
     x = pdfs().ravel()
     mass_zero, leaked = float(x.sum()), 0.0
+    shift = None if weights is None else np.asarray(weights, dtype=float)[:, None] / n_fluid
     # the hydrodynamic moments (density, momentum) of the residual, which the mixing minimises
     moments = np.column_stack([np.ones(len(stencil)), stencil])
     mixing = AndersonMixing(x.size, memory, residual_size=n_fluid * moments.shape[1])
@@ -568,10 +569,12 @@ def _anderson_steady(step, dh, fluid, stencil, flow_axis, force_lu, tolerance, m
             g = pdfs().ravel()
             if not np.all(np.isfinite(g)):
                 raise LBMUnstable(f"non-finite PDFs after {steps} steps")
-            if weights is not None:
-                # (zero-centred or not, a cell's mass is the sum of its PDFs up to a constant)
+            if shift is not None:
+                # (zero-centred or not, a cell's mass is the sum of its PDFs up to a constant);
+                # in place: g is this stride's own gather, and a copy of it is 0.3 GB on the
+                # 15.1 bed at 24 voxels per d_p
                 leak = float(g.sum()) - mass_zero
-                g = (g.reshape(-1, n_fluid) - np.asarray(weights)[:, None] * (leak / n_fluid)).ravel()
+                g.reshape(-1, n_fluid)[...] -= leak * shift
                 leaked += leak / n_fluid
             flow = float((axis_velocities @ g.reshape(-1, n_fluid)).sum()) - 0.5 * force_lu[flow_axis] * n_fluid
             history.steps.append(steps)
