@@ -257,6 +257,7 @@ BED_STUDY_TITLE = "Packed-bed resolution study: SPH against FEM on one packing"
 BED_SWEEP_TITLE = "Packed beds: the SPH sweep's three finest levels against the LBM on the same packings"
 LBM_BED_STUDY_TITLE = "Packed beds: the LBM's resolution study per seed bed"
 BED_LBM_VERDICT_TITLE = "Packed beds: the correlations within the LBM's uncertainty"
+BED_PACKING_SCATTER_TITLE = "Packed beds: the packing's scatter, the LBM on six packings of each D/dp"
 #: the LBM beds' wall rule, in words (validation.adapters.lbm.BED_WALL)
 _LBM_BED_WALL_WORDS = {"bouzidi": "Bouzidi's interpolated walls at omega = 1",
                        "bounce-back": "half-way bounce-back walls"}[BED_WALL]
@@ -323,7 +324,17 @@ CAPTIONS.update({
         "apart from the others that hold; 'fails': outside at every bed, ruled out by more than the LBM's "
         "uncertainty. A core share of the flow far above the core's share of the cross-section marks a channel "
         "that the packing leaves open along the axis, which no correlation knows of (docs/2026-12-17-lbm.md, "
-        "\"An open axial channel at D/dp = 5.8\")."),
+        "\"An open axial channel at D/dp = 5.8\"). The band is the LBM's resolution uncertainty on the case "
+        "packing alone; how far that packing stands from others of its D/dp is the next table's."),
+    BED_PACKING_SCATTER_TITLE: (
+        "Per seed bed, the LBM at 8 and 12 voxels per d_p on the case packing (seed 0) and on five more packings "
+        "of the same D/dp and length from the same generator (validation.study.instances.packing_ensemble): k "
+        "over Reichelt's k at each packing's porosity, its mean and sample standard deviation over the packings, "
+        "and the case packing's distance from the mean; then Reichelt's k over the LBM's limit, for the case "
+        "packing (its least-squares limit, the tables above) and as the mean over the packings with its standard "
+        "error (reports.figures.bed_packing_scatter: each packing's two-level Richardson value at p = 2, scaled "
+        "by the case packing's ratio of its least-squares limit to its own two-level value). A correlation gives "
+        "the mean k of beds like these; one 2.2 d_p slice of 50-1300 spheres is one draw from them."),
     BED_STUDY_TITLE: (
         "D/dp = 5.2, 3.25 d_p long (validation.study.instances.BED_STUDY): the same 75 spheres at every SPH "
         "resolution and in the FEM mesh (spheres shrunk by 1 %). The Richardson value and its GCI are from "
@@ -372,6 +383,7 @@ def collect_report(table: pd.DataFrame, tier: str) -> Report:
     # tables that are left out, without a note, where the campaign has no runs for them
     for title, make in ((LBM_BED_STUDY_TITLE, figures.lbm_bed_convergence),
                         (BED_LBM_VERDICT_TITLE, figures.bed_correlations_against_lbm),
+                        (BED_PACKING_SCATTER_TITLE, figures.bed_packing_scatter),
                         (BED_SWEEP_TITLE, figures.bed_sweep_convergence)):
         try:
             made = make(table)
@@ -486,11 +498,35 @@ def _core_flow_sentence(table: pd.DataFrame) -> str:
     flagged = ""
     if channels:
         flagged = (f" More than {CHANNEL_FLOW_FACTOR:g} times the core's share, an open axial channel, at D/dp = "
-                   f"{', '.join(channels)}: there a correlation's verdict measures the channel of this packing as much "
-                   "as the correlation.")
+                   f"{', '.join(channels)}: there a correlation's verdict measures this packing as much as the "
+                   "correlation (the packing scatter table sets it among others of its D/dp).")
     return (" The share of the flow within 0.5 d_p of the axis (reports.figures.axial_core_flow_fraction, finest "
             "LBM run; the core's share of the cross-section in brackets), by D/dp: " + ", ".join(parts) + "."
             + flagged)
+
+
+def _packing_scatter_sentence(table: pd.DataFrame) -> str:
+    """The packings' scatter, the case packings' place in it and each correlation's k over the packings'
+    mean limit, from the table (reports.figures.bed_packing_scatter)."""
+    from validation.beds.correlations import WALL_CORRELATIONS
+
+    reichelt = figures.bed_packing_scatter(table)
+    if reichelt is None:
+        return ""
+    scatter = reichelt["scatter (sd)"].str.rstrip(" %").astype(float)
+    distance = pd.to_numeric(reichelt["case packing from the mean"].str.rstrip(" sd"), errors="coerce")
+    far = reichelt.loc[distance.abs() > 1.0, "D/dp"].tolist()
+    parts = []
+    for name in ("Ergun", *WALL_CORRELATIONS):
+        made = figures.bed_packing_scatter(table, name)
+        if made is not None:
+            means = made["k_corr / k limit, mean"].str.split(" ").str[0].astype(float)
+            parts.append(f"{name} {means.min():.3f}-{means.max():.3f}")
+    far_text = (f"more than one standard deviation from the mean at D/dp = {', '.join(far)}" if far else
+                "within one standard deviation of the mean at every D/dp")
+    return (f" In this campaign ({len(reichelt)} D/dp): the packings scatter by {scatter.min():.1f}-{scatter.max():.1f} % "
+            f"(one standard deviation of k / k_Reichelt), and the case packing lies {far_text}. Each correlation's k "
+            "over the packings' mean limit, its range over the D/dp: " + "; ".join(parts) + ".")
 
 
 #: Captions that quote numbers are computed from the campaign table they describe.
@@ -499,6 +535,7 @@ COMPUTED_CAPTIONS = {
                                           f"{_bed_sweep_sentence(table)}",
     BED_STUDY_TITLE: lambda table: f"{CAPTIONS[BED_STUDY_TITLE]} {_bed_study_sentence(table)}",
     BED_LBM_VERDICT_TITLE: lambda table: f"{CAPTIONS[BED_LBM_VERDICT_TITLE]}{_bed_verdict_sentence(table)}",
+    BED_PACKING_SCATTER_TITLE: lambda table: f"{CAPTIONS[BED_PACKING_SCATTER_TITLE]}{_packing_scatter_sentence(table)}",
 }
 
 

@@ -693,6 +693,124 @@ def bed_correlations_against_lbm(table: pd.DataFrame) -> pd.DataFrame | None:
     return pd.DataFrame(records)
 
 
+def two_level_richardson(coarse: float, fine: float, ratio: float, order: float = 2.0) -> float:
+    """Richardson's value from two levels of a quantity with error ~ h^order.
+
+    phi_0 = phi_f + (phi_f - phi_c) / (r^p - 1), r = h_c / h_f > 1 (Richardson 1911; Roache 1998).
+    Used where each of many packings has only two LBM levels (:func:`bed_packing_scatter`);
+    the order 2 is what the case packings' four-level fits give (1.6-2.1,
+    docs/2026-12-17-lbm.md, "The paper tier's beds with Bouzidi walls").
+
+    >>> round(two_level_richardson(1.0 + 1 / 8**2, 1.0 + 1 / 12**2, 12 / 8), 12)
+    1.0
+    """
+    if not ratio > 1.0:
+        raise ValueError(f"ratio must be > 1 (h_coarse / h_fine), got {ratio}")
+    return fine + (fine - coarse) / (ratio**order - 1.0)
+
+
+def _packing_ensemble_rows(table: pd.DataFrame, bed) -> pd.DataFrame:
+    """Per packing of ``bed``'s ensemble (seed 0 and PACKING_ENSEMBLE_SEEDS) with LBM runs at both
+    LBM_PACKING_ENSEMBLE_RESOLUTIONS: seed, porosity, realised voxels per d_p, k at each level, the
+    two-level Richardson value, and the finer run's correlation columns."""
+    from validation.claims import select_runs
+    from validation.study.instances import LBM_PACKING_ENSEMBLE_RESOLUTIONS, PACKING_ENSEMBLE_SEEDS
+
+    coarse_n, fine_n = LBM_PACKING_ENSEMBLE_RESOLUTIONS
+    records = []
+    for seed in (bed.packing_seed, *PACKING_ENSEMBLE_SEEDS):
+        ok = _ok(select_runs(table, dataclasses.replace(bed, packing_seed=seed), "lbm"))
+        if ok.empty or "permeability" not in ok:
+            continue
+        ok = ok[ok["permeability"].notna()]
+        levels = {n: ok[np.isclose(ok["resolution"].astype(float), n)] for n in (coarse_n, fine_n)}
+        if any(rows.empty for rows in levels.values()):
+            continue
+        coarse, fine = levels[coarse_n].iloc[-1], levels[fine_n].iloc[-1]
+
+        def realised(row, nominal):
+            value = float(row.get("lattice_voxels_per_diameter", float("nan")))
+            return value if np.isfinite(value) else nominal
+
+        n_c, n_f = realised(coarse, coarse_n), realised(fine, fine_n)
+        k_c, k_f = float(coarse["permeability"]), float(fine["permeability"])
+        record = {"seed": seed, "porosity": float(fine.get("porosity", float("nan"))), "n_coarse": n_c, "n_fine": n_f,
+                  "k_coarse": k_c, "k_fine": k_f, "richardson": two_level_richardson(k_c, k_f, n_f / n_c),
+                  "Ergun": float(fine.get("ergun_permeability", float("nan")))}
+        record.update({name: float(fine[column]) for name, column in _correlation_columns(ok).items()})
+        records.append(record)
+    return pd.DataFrame(records)
+
+
+#: Fewest packings of a D/dp for its row in :func:`bed_packing_scatter` (a standard deviation of
+#: two says little).
+PACKING_SCATTER_MIN_PACKINGS = 3
+
+
+def bed_packing_scatter(table: pd.DataFrame, correlation: str = "Reichelt") -> pd.DataFrame | None:
+    """How far one packing stands from others of the same D/dp, by the LBM, against a correlation.
+
+    Per seed bed (validation.study.instances.paper_beds) with LBM runs at both
+    LBM_PACKING_ENSEMBLE_RESOLUTIONS on at least PACKING_SCATTER_MIN_PACKINGS of its packings
+    (the case packing, seed 0, and PACKING_ENSEMBLE_SEEDS): k / k_corr at the finer level for
+    the case packing and over the packings (mean, sample standard deviation, and the case
+    packing's distance from the mean in standard deviations); then k_corr over the LBM's limit.
+    Each packing's limit is its two-level Richardson value (:func:`two_level_richardson`,
+    p = 2) times the case packing's ratio of its own least-squares limit (four levels or more,
+    :func:`validation.study.claims.lbm_resolution_study`) to its two-level value, so that the
+    case packing keeps its full study and the others share its correction; without such a
+    study the two-level values stand alone.  The mean of k_corr / k over the packings is
+    given with its standard error, sd / sqrt(n).  ``correlation``: "Ergun" or a name of
+    ``WALL_CORRELATIONS``.  None without such beds.
+
+    >>> from validation.study.instances import paper_beds
+    >>> bed = paper_beds()[0]
+    >>> rows = [{"case": "packed-bed", "backend": "lbm", "resolution": n, "status": "ok", "porosity": 0.42,
+    ...          "permeability": 1e-12 * m * (1 + 10 / n**2), "ergun_permeability": 1.3e-12, "k_reichelt": 1e-12,
+    ...          **{f"param_{k}": v for k, v in dataclasses.replace(bed, packing_seed=seed).parameters().items()}}
+    ...         for seed, m in ((0, 1.0), (1, 1.1), (2, 0.9)) for n in (8, 12)]
+    >>> row = bed_packing_scatter(pd.DataFrame(rows)).iloc[0]
+    >>> int(row["packings"]), row["k / k_corr at 12, mean"], row["scatter (sd)"]
+    (3, '1.069', '10.0 %')
+    >>> row["k_corr / k limit, mean"]
+    '1.007 +- 0.058'
+    """
+    from validation.study.claims import lbm_resolution_study
+    from validation.study.instances import LBM_PACKING_ENSEMBLE_RESOLUTIONS, paper_beds
+
+    fine_n = LBM_PACKING_ENSEMBLE_RESOLUTIONS[-1]
+    records = []
+    for bed in paper_beds():
+        packings = _packing_ensemble_rows(table, bed)
+        if len(packings) < PACKING_SCATTER_MIN_PACKINGS or correlation not in packings:
+            continue
+        at_fine = packings["k_fine"] / packings[correlation]
+        case = packings[packings["seed"] == bed.packing_seed]
+        scale, how, case_limit = 1.0, "two levels", None
+        _, study = lbm_resolution_study(table, bed, "permeability", minimum=4)
+        if not case.empty:
+            case_limit = float(case["richardson"].iloc[0])
+            if study is not None and study.method == "least squares":
+                scale, case_limit = study.extrapolated / case_limit, study.extrapolated
+                how = f"scaled by {scale:.3f}"
+        limit_ratio = packings[correlation] / (packings["richardson"] * scale)
+        sd = float(at_fine.std(ddof=1))
+        record = {"D/dp": f"{bed.diameter_ratio:g}", "packings": len(packings),
+                  "porosity": f"{packings['porosity'].min():.4f}-{packings['porosity'].max():.4f}",
+                  f"k / k_corr at {fine_n:g}, case packing": "-", f"k / k_corr at {fine_n:g}, mean": f"{at_fine.mean():.3f}",
+                  "scatter (sd)": f"{100 * sd / at_fine.mean():.1f} %", "case packing from the mean": "-",
+                  "k_corr / k limit, case packing": "-",
+                  "k_corr / k limit, mean": f"{limit_ratio.mean():.3f} +- {limit_ratio.std(ddof=1) / np.sqrt(len(packings)):.3f}",
+                  "limits": how}
+        if not case.empty:
+            index = case.index[0]
+            record[f"k / k_corr at {fine_n:g}, case packing"] = f"{at_fine[index]:.3f}"
+            record["case packing from the mean"] = f"{(at_fine[index] - at_fine.mean()) / sd:+.2f} sd" if sd > 0 else "-"
+            record["k_corr / k limit, case packing"] = f"{float(case[correlation].iloc[0]) / case_limit:.3f}"
+        records.append(record)
+    return pd.DataFrame(records) if records else None
+
+
 def bed_correlation_table(table: pd.DataFrame) -> pd.DataFrame | None:
     """Average and median |k_corr - k| / k [%] per correlation over the beds, beside the seed's.
 

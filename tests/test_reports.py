@@ -402,6 +402,44 @@ def test_the_correlations_are_judged_against_each_bed_s_lbm_band():
     assert "an open axial channel, at D/dp = 7.5:" in caption
 
 
+def test_the_packing_scatter_sets_each_case_packing_among_others_of_its_d_dp():
+    import dataclasses
+
+    from validation.study.instances import PACKING_ENSEMBLE_SEEDS, paper_beds
+
+    bed, k0 = paper_beds()[0], 2e-12
+    # every packing converges as k0 m (1 + 3 / n^1.5), so that the two-level Richardson value at p = 2
+    # misses the limit and only the case packing's four levels (a power law, p = 1.5) find it
+    m = np.array([1.0, 1.1, 0.9, 1.05, 0.95, 1.2])
+    seeds = (bed.packing_seed, *PACKING_ENSEMBLE_SEEDS)
+
+    def k(factor, n):
+        return k0 * factor * (1 + 3.0 / n**1.5)
+
+    rows = [_row(dataclasses.replace(bed, packing_seed=seed), "lbm", n, permeability=k(factor, n), porosity=0.42,
+                 ergun_permeability=1.3 * k0, k_reichelt=k0)
+            for seed, factor in zip(seeds, m) for n in ((8, 12, 16, 24) if seed == bed.packing_seed else (8, 12))]
+    table = pd.DataFrame(rows)
+    row = figures.bed_packing_scatter(table).set_index("D/dp").loc["5.2"]
+    at_12 = m * (1 + 3.0 / 12**1.5)
+    assert row["packings"] == 6
+    assert row["k / k_corr at 12, mean"] == f"{at_12.mean():.3f}"
+    assert row["scatter (sd)"] == f"{100 * np.std(m, ddof=1) / m.mean():.1f} %"
+    assert row["case packing from the mean"] == f"{(m[0] - m.mean()) / np.std(m, ddof=1):+.2f} sd"
+    # the limits are k0 m once scaled by the case packing's study: Reichelt's k0 over them is 1 / m
+    assert row["k_corr / k limit, case packing"] == "1.000"
+    assert row["k_corr / k limit, mean"] == f"{np.mean(1 / m):.3f} +- {np.std(1 / m, ddof=1) / np.sqrt(6):.3f}"
+    assert row["limits"].startswith("scaled by") and row["limits"] != "scaled by 1.000"
+    caption = build._caption(build.BED_PACKING_SCATTER_TITLE, table)
+    assert f"scatter by {100 * np.std(m, ddof=1) / m.mean():.1f}-" in caption
+    assert f"Ergun {np.mean(1.3 / m):.3f}-{np.mean(1.3 / m):.3f}" in caption
+    # without the case packing's four levels the two-level values stand alone, and are not the limit
+    two_level = figures.bed_packing_scatter(table[table["resolution"] <= 12]).iloc[0]
+    assert two_level["limits"] == "two levels" and two_level["k_corr / k limit, case packing"] != "1.000"
+    # two packings are no scatter
+    assert figures.bed_packing_scatter(table[table["param_packing_seed"] <= 1]) is None
+
+
 def test_bed_resolution_study_is_drawn_and_tabulated_against_the_fem_on_its_packing():
     from validation.study.instances import BED_STUDY, QUICK_BED
 

@@ -124,6 +124,21 @@ class Packing:
         """Distance of each centre from the tube axis, sqrt(x^2 + y^2) [m]."""
         return np.hypot(self.centres[:, 0], self.centres[:, 1])
 
+    def axis_clearance(self) -> float:
+        """Radius of the widest coaxial cylinder that no sphere enters, min(offset - r) [m].
+
+        Negative where a sphere crosses the axis (by that much).  A sphere at radial offset
+        rho enters the coaxial cylinder of radius a iff rho - r < a, whatever its z, because
+        the bed is periodic along the axis; so a positive clearance is a straight open channel
+        along the whole bed (at D/dp = 5.8 the generator leaves one: docs/2026-12-17-lbm.md,
+        "An open axial channel at D/dp = 5.8").
+
+        >>> p = Packing([[2.0, 0.0, 0.0], [0.0, -1.5, 1.0]], [0.5, 0.5], tube_diameter=5.0, length=2.0)
+        >>> p.axis_clearance()
+        1.0
+        """
+        return float(np.min(self.radial_offsets() - self.radii))
+
     def solid_volume_inside(self, cylinder_radii) -> np.ndarray:
         """Volume of the spheres inside coaxial cylinders of the given radii [m^3].
 

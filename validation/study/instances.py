@@ -8,6 +8,7 @@ tiers run and the claims and figures read is here.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 from validation.adapters.sph import RUNNERS as SPH_RUNNERS
@@ -26,6 +27,8 @@ __all__ = [
     "LBM_BED_RESOLUTIONS",
     "LBM_LONG_BED_RESOLUTIONS",
     "LONG_BED_LENGTH",
+    "LBM_PACKING_ENSEMBLE_RESOLUTIONS",
+    "PACKING_ENSEMBLE_SEEDS",
     "LBM_CHANNEL_RESOLUTIONS",
     "LBM_CYLINDER_FRACTIONS",
     "LBM_CYLINDER_STUDIES",
@@ -43,6 +46,7 @@ __all__ = [
     "SEED_SPH_RESOLUTION",
     "STEADY_CHANNEL",
     "long_beds",
+    "packing_ensemble",
     "paper_beds",
     "paper_bed",
     "seed_re_sweep",
@@ -161,6 +165,27 @@ def paper_beds() -> tuple[PackedBed, ...]:
     """The seed's eight beds (D/dp = SEED_DIAMETER_RATIOS), at BED_SUPERFICIAL_VELOCITY."""
     return tuple(PackedBed(diameter_ratio=r, superficial_velocity=BED_SUPERFICIAL_VELOCITY)
                  for r in SEED_DIAMETER_RATIOS)
+
+
+#: Packing seeds beside each case packing (seed 0) for the packing scatter: how far one 2.2 d_p
+#: slice of ~50-1300 spheres stands from others of the same D/dp.  Measured at 12 voxels per
+#: d_p, k / k_Reichelt scatters between packings by 8.8 % (5.2, ten seeds), 7.3 % (5.8, forty)
+#: and 8.0 % (6.6, six), one standard deviation, more than the LBM's own bands
+#: (docs/2026-12-17-lbm.md, "The packing's scatter"); six packings give the mean to about 3 %.
+PACKING_ENSEMBLE_SEEDS = (1, 2, 3, 4, 5)
+#: Voxels per d_p of the ensemble's LBM runs: two levels, so that each packing has its own
+#: two-level Richardson value (reports.figures.bed_packing_scatter).
+LBM_PACKING_ENSEMBLE_RESOLUTIONS = (8.0, 12.0)
+
+
+def packing_ensemble() -> tuple[PackedBed, ...]:
+    """The seed beds of :func:`paper_beds` on the other packings of PACKING_ENSEMBLE_SEEDS.
+
+    >>> beds = packing_ensemble()
+    >>> len(beds), beds[0].diameter_ratio, beds[0].packing_seed
+    (40, 5.2, 1)
+    """
+    return tuple(dataclasses.replace(bed, packing_seed=seed) for bed in paper_beds() for seed in PACKING_ENSEMBLE_SEEDS)
 
 
 def paper_bed(diameter_ratio: float) -> PackedBed:

@@ -14,6 +14,7 @@ from validation.study.instances import (
     LBM_CHANNEL_RESOLUTIONS,
     LBM_CYLINDER_STUDIES,
     LBM_LONG_BED_RESOLUTIONS,
+    LBM_PACKING_ENSEMBLE_RESOLUTIONS,
     LBM_QUICK_BED_RESOLUTION,
     LBM_SPHERE_RESOLUTIONS,
     LBM_SPHERE_STUDIES,
@@ -27,6 +28,7 @@ from validation.study.instances import (
     SEED_SPHERE,
     STEADY_CHANNEL,
     long_beds,
+    packing_ensemble,
     paper_beds,
     seed_re_sweep,
     sph_bed_sweep_resolutions,
@@ -121,6 +123,9 @@ def paper_tier() -> list[TierEntry]:
         # and on long beds of the same eight D/dp: what the seed's 2.2 d_p slice does to k
         # (validation.study.instances.LONG_BED_LENGTH; the report's correlation table gives them a block)
         TierEntry(long_beds(), ("lbm",), LBM_LONG_BED_RESOLUTIONS),
+        # and on five more packings of each seed ratio, beside the case packing: the packing's scatter
+        # against the LBM's band (reports.figures.bed_packing_scatter)
+        TierEntry(packing_ensemble(), ("lbm",), LBM_PACKING_ENSEMBLE_RESOLUTIONS),
     ]
 
 
