@@ -168,10 +168,11 @@ def paper_beds() -> tuple[PackedBed, ...]:
 
 
 #: Packing seeds beside each case packing (seed 0) for the packing scatter: how far one 2.2 d_p
-#: slice of ~50-1300 spheres stands from others of the same D/dp.  Measured at 12 voxels per
-#: d_p, k / k_Reichelt scatters between packings by 8.8 % (5.2, ten seeds), 7.3 % (5.8, forty)
-#: and 8.0 % (6.6, six), one standard deviation, more than the LBM's own bands
-#: (docs/2026-12-17-lbm.md, "The packing's scatter"); six packings give the mean to about 3 %.
+#: slice stands from others of the same D/dp.  Measured at 12 voxels per d_p, k / k_Reichelt
+#: scatters between packings by one standard deviation of 8.8 / 7.3 / 6.8 / 5.5 / 4.2 % at
+#: D/dp = 5.2 / 5.8 / 6.6 / 7.5 / 10.4 (ten seeds, forty at 5.8), about 60 % / sqrt(spheres in the
+#: slice), more than the LBM's own bands up to 7.5 (docs/2026-12-21-packing-scatter.md); six
+#: packings give the mean to 2-4 %.
 PACKING_ENSEMBLE_SEEDS = (1, 2, 3, 4, 5)
 #: Voxels per d_p of the ensemble's LBM runs: two levels, so that each packing has its own
 #: two-level Richardson value (reports.figures.bed_packing_scatter).
