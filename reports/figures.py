@@ -20,6 +20,7 @@ from matplotlib.figure import Figure  # noqa: E402
 
 from validation.cases import CASES  # noqa: E402
 from validation.claims import observed_order  # noqa: E402
+from validation.convergence import richardson_extrapolate  # noqa: E402
 from validation.references import reference_values  # noqa: E402
 from validation.study.instances import SEED_SPHERE  # noqa: E402
 
@@ -39,6 +40,8 @@ __all__ = [
     "bed_profile_figure",
     "bed_correlation_ranking",
     "bed_correlations_against_lbm",
+    "bed_packing_scatter",
+    "lbm_bed_convergence",
     "axial_core_flow_fraction",
     "bed_sweep_convergence",
     "bed_resolution_figure",
@@ -693,20 +696,10 @@ def bed_correlations_against_lbm(table: pd.DataFrame) -> pd.DataFrame | None:
     return pd.DataFrame(records)
 
 
-def two_level_richardson(coarse: float, fine: float, ratio: float, order: float = 2.0) -> float:
-    """Richardson's value from two levels of a quantity with error ~ h^order.
-
-    phi_0 = phi_f + (phi_f - phi_c) / (r^p - 1), r = h_c / h_f > 1 (Richardson 1911; Roache 1998).
-    Used where each of many packings has only two LBM levels (:func:`bed_packing_scatter`);
-    the order 2 is what the case packings' four-level fits give (1.6-2.1,
-    docs/2026-12-17-lbm.md, "The paper tier's beds with Bouzidi walls").
-
-    >>> round(two_level_richardson(1.0 + 1 / 8**2, 1.0 + 1 / 12**2, 12 / 8), 12)
-    1.0
-    """
-    if not ratio > 1.0:
-        raise ValueError(f"ratio must be > 1 (h_coarse / h_fine), got {ratio}")
-    return fine + (fine - coarse) / (ratio**order - 1.0)
+#: The order at which each packing of the ensemble is extrapolated from its two levels
+#: (:func:`bed_packing_scatter`): the case packings' four-level fits give 1.6-2.1
+#: (docs/2026-12-17-lbm.md, "The paper tier's beds with Bouzidi walls").
+PACKING_ENSEMBLE_ORDER = 2.0
 
 
 def _packing_ensemble_rows(table: pd.DataFrame, bed) -> pd.DataFrame:
@@ -735,7 +728,8 @@ def _packing_ensemble_rows(table: pd.DataFrame, bed) -> pd.DataFrame:
         n_c, n_f = realised(coarse, coarse_n), realised(fine, fine_n)
         k_c, k_f = float(coarse["permeability"]), float(fine["permeability"])
         record = {"seed": seed, "porosity": float(fine.get("porosity", float("nan"))), "n_coarse": n_c, "n_fine": n_f,
-                  "k_coarse": k_c, "k_fine": k_f, "richardson": two_level_richardson(k_c, k_f, n_f / n_c),
+                  "k_coarse": k_c, "k_fine": k_f,
+                  "richardson": richardson_extrapolate([1.0 / n_c, 1.0 / n_f], [k_c, k_f], PACKING_ENSEMBLE_ORDER),
                   "Ergun": float(fine.get("ergun_permeability", float("nan")))}
         record.update({name: float(fine[column]) for name, column in _correlation_columns(ok).items()})
         records.append(record)
@@ -755,8 +749,9 @@ def bed_packing_scatter(table: pd.DataFrame, correlation: str = "Reichelt") -> p
     (the case packing, seed 0, and PACKING_ENSEMBLE_SEEDS): k / k_corr at the finer level for
     the case packing and over the packings (mean, sample standard deviation, and the case
     packing's distance from the mean in standard deviations); then k_corr over the LBM's limit.
-    Each packing's limit is its two-level Richardson value (:func:`two_level_richardson`,
-    p = 2) times the case packing's ratio of its own least-squares limit (four levels or more,
+    Each packing's limit is its two-level Richardson value
+    (:func:`validation.convergence.richardson_extrapolate`, p = PACKING_ENSEMBLE_ORDER) times
+    the case packing's ratio of its own least-squares limit (four levels or more,
     :func:`validation.study.claims.lbm_resolution_study`) to its two-level value, so that the
     case packing keeps its full study and the others share its correction; without such a
     study the two-level values stand alone.  The mean of k_corr / k over the packings is

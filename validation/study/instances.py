@@ -172,7 +172,7 @@ def paper_beds() -> tuple[PackedBed, ...]:
 #: scatters between packings by one standard deviation of 8.8 / 7.3 / 6.8 / 5.5 / 4.2 % at
 #: D/dp = 5.2 / 5.8 / 6.6 / 7.5 / 10.4 (ten seeds, forty at 5.8), about 60 % / sqrt(spheres in the
 #: slice), more than the LBM's own bands up to 7.5 (docs/2026-12-21-packing-scatter.md); six
-#: packings give the mean to 2-4 %.
+#: packings give the mean to 1-4 % (its standard error).
 PACKING_ENSEMBLE_SEEDS = (1, 2, 3, 4, 5)
 #: Voxels per d_p of the ensemble's LBM runs: two levels, so that each packing has its own
 #: two-level Richardson value (reports.figures.bed_packing_scatter).
