@@ -333,7 +333,7 @@ CAPTIONS.update({
         "and the case packing's distance from the mean; then Reichelt's k over the LBM's limit, for the case "
         "packing (its least-squares limit, the tables above) and as the mean over the packings with its standard "
         "error (reports.figures.bed_packing_scatter: each packing's two-level Richardson value at p = 2, scaled "
-        "by the case packing's ratio of its least-squares limit to its own two-level value; on eight packings "
+        "by the case packing's ratio of its least-squares limit to its own two-level value; on nine packings "
         "within -2.9 to +2.4 % of their own four-level limits, an error the standard error leaves out: "
         "docs/2026-12-21-packing-scatter.md). A correlation gives "
         "the mean k of beds like these; one 2.2 d_p slice of 50-1300 spheres is one draw from them."),
