@@ -702,6 +702,12 @@ def bed_correlations_against_lbm(table: pd.DataFrame) -> pd.DataFrame | None:
 PACKING_ENSEMBLE_ORDER = 2.0
 
 
+def _realised_voxels(row: pd.Series, nominal: float) -> float:
+    """Voxels per d_p the lattice realised (``lattice_voxels_per_diameter``), else the one asked for."""
+    value = float(row.get("lattice_voxels_per_diameter", float("nan")))
+    return value if np.isfinite(value) else nominal
+
+
 def _packing_ensemble_rows(table: pd.DataFrame, bed) -> pd.DataFrame:
     """Per packing of ``bed``'s ensemble (seed 0 and PACKING_ENSEMBLE_SEEDS) with LBM runs at both
     LBM_PACKING_ENSEMBLE_RESOLUTIONS: seed, porosity, realised voxels per d_p, k at each level, the
@@ -720,12 +726,7 @@ def _packing_ensemble_rows(table: pd.DataFrame, bed) -> pd.DataFrame:
         if any(rows.empty for rows in levels.values()):
             continue
         coarse, fine = levels[coarse_n].iloc[-1], levels[fine_n].iloc[-1]
-
-        def realised(row, nominal):
-            value = float(row.get("lattice_voxels_per_diameter", float("nan")))
-            return value if np.isfinite(value) else nominal
-
-        n_c, n_f = realised(coarse, coarse_n), realised(fine, fine_n)
+        n_c, n_f = _realised_voxels(coarse, coarse_n), _realised_voxels(fine, fine_n)
         k_c, k_f = float(coarse["permeability"]), float(fine["permeability"])
         record = {"seed": seed, "porosity": float(fine.get("porosity", float("nan"))), "n_coarse": n_c, "n_fine": n_f,
                   "k_coarse": k_c, "k_fine": k_f,
