@@ -509,24 +509,24 @@ def _core_flow_sentence(table: pd.DataFrame) -> str:
 
 def _packing_scatter_sentence(table: pd.DataFrame) -> str:
     """The packings' scatter, the case packings' place in it and each correlation's k over the packings'
-    mean limit, from the table (reports.figures.bed_packing_scatter)."""
+    mean limit, from the table (reports.figures.packing_ensembles)."""
     from validation.beds.correlations import WALL_CORRELATIONS
 
-    reichelt = figures.bed_packing_scatter(table)
-    if reichelt is None:
+    ensembles = figures.packing_ensembles(table)
+    reichelt = [(e["bed"].diameter_ratio, figures.packing_scatter_numbers(e, "Reichelt")) for e in ensembles]
+    reichelt = [(ratio, numbers) for ratio, numbers in reichelt if numbers is not None]
+    if not reichelt:
         return ""
-    scatter = reichelt["scatter (sd)"].str.rstrip(" %").astype(float)
-    distance = pd.to_numeric(reichelt["case packing from the mean"].str.rstrip(" sd"), errors="coerce")
-    far = reichelt.loc[distance.abs() > 1.0, "D/dp"].tolist()
+    scatter = [100 * numbers["scatter"] for _, numbers in reichelt]
+    far = [f"{ratio:g}" for ratio, numbers in reichelt if abs(numbers["case_distance"]) > 1.0]
     parts = []
     for name in ("Ergun", *WALL_CORRELATIONS):
-        made = figures.bed_packing_scatter(table, name)
-        if made is not None:
-            means = made["k_corr / k limit, mean"].str.split(" ").str[0].astype(float)
-            parts.append(f"{name} {means.min():.3f}-{means.max():.3f}")
+        means = [n["limit_ratio"] for n in (figures.packing_scatter_numbers(e, name) for e in ensembles) if n is not None]
+        if means:
+            parts.append(f"{name} {min(means):.3f}-{max(means):.3f}")
     far_text = (f"more than one standard deviation from the mean at D/dp = {', '.join(far)}" if far else
                 "within one standard deviation of the mean at every D/dp")
-    return (f" In this campaign ({len(reichelt)} D/dp): the packings scatter by {scatter.min():.1f}-{scatter.max():.1f} % "
+    return (f" In this campaign ({len(reichelt)} D/dp): the packings scatter by {min(scatter):.1f}-{max(scatter):.1f} % "
             f"(one standard deviation of k / k_Reichelt), and the case packing lies {far_text}. Each correlation's k "
             "over the packings' mean limit, its range over the D/dp: " + "; ".join(parts) + ".")
 

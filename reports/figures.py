@@ -41,6 +41,8 @@ __all__ = [
     "bed_correlation_ranking",
     "bed_correlations_against_lbm",
     "bed_packing_scatter",
+    "packing_ensembles",
+    "packing_scatter_numbers",
     "lbm_bed_convergence",
     "axial_core_flow_fraction",
     "bed_sweep_convergence",
@@ -771,40 +773,77 @@ def bed_packing_scatter(table: pd.DataFrame, correlation: str = "Reichelt") -> p
     >>> row["k_corr / k limit, mean"]
     '1.007 +- 0.058'
     """
-    from validation.study.claims import lbm_resolution_study
-    from validation.study.instances import LBM_PACKING_ENSEMBLE_RESOLUTIONS, paper_beds
+    from validation.study.instances import LBM_PACKING_ENSEMBLE_RESOLUTIONS
 
     fine_n = LBM_PACKING_ENSEMBLE_RESOLUTIONS[-1]
+    def text(value, form):
+        return "-" if not np.isfinite(value) else format(value, form)
+
     records = []
+    for ensemble in packing_ensembles(table):
+        numbers = packing_scatter_numbers(ensemble, correlation)
+        if numbers is None:
+            continue
+        packings = ensemble["packings"]
+        records.append({
+            "D/dp": f"{ensemble['bed'].diameter_ratio:g}", "packings": len(packings),
+            "porosity": f"{packings['porosity'].min():.4f}-{packings['porosity'].max():.4f}",
+            f"k / k_corr at {fine_n:g}, case packing": text(numbers["case"], ".3f"),
+            f"k / k_corr at {fine_n:g}, mean": f"{numbers['mean']:.3f}",
+            "scatter (sd)": f"{100 * numbers['scatter']:.1f} %",
+            "case packing from the mean": text(numbers["case_distance"], "+.2f") + (" sd" if np.isfinite(
+                numbers["case_distance"]) else ""),
+            "k_corr / k limit, case packing": text(numbers["case_limit_ratio"], ".3f"),
+            "k_corr / k limit, mean": f"{numbers['limit_ratio']:.3f} +- {numbers['limit_ratio_error']:.3f}",
+            "limits": ensemble["limits"]})
+    return pd.DataFrame(records) if records else None
+
+
+def packing_ensembles(table: pd.DataFrame) -> list[dict[str, Any]]:
+    """Per seed bed with at least PACKING_SCATTER_MIN_PACKINGS packings run at both ensemble levels:
+    ``bed``, ``packings`` (one row per packing: seed, porosity, k at both levels, the two-level value,
+    ``limit`` [m^2] and the correlations' k) and ``limits`` (how the limits were found), as
+    :func:`bed_packing_scatter` describes."""
+    from validation.study.claims import lbm_resolution_study
+    from validation.study.instances import paper_beds
+
+    ensembles = []
     for bed in paper_beds():
         packings = _packing_ensemble_rows(table, bed)
-        if len(packings) < PACKING_SCATTER_MIN_PACKINGS or correlation not in packings:
+        if len(packings) < PACKING_SCATTER_MIN_PACKINGS:
             continue
-        at_fine = packings["k_fine"] / packings[correlation]
         case = packings[packings["seed"] == bed.packing_seed]
-        scale, how, case_limit = 1.0, "two levels", None
+        scale, how = 1.0, "two levels"
         _, study = lbm_resolution_study(table, bed, "permeability", minimum=4)
-        if not case.empty:
-            case_limit = float(case["richardson"].iloc[0])
-            if study is not None and study.method == "least squares":
-                scale, case_limit = study.extrapolated / case_limit, study.extrapolated
-                how = f"scaled by {scale:.3f}"
-        limit_ratio = packings[correlation] / (packings["richardson"] * scale)
-        sd = float(at_fine.std(ddof=1))
-        record = {"D/dp": f"{bed.diameter_ratio:g}", "packings": len(packings),
-                  "porosity": f"{packings['porosity'].min():.4f}-{packings['porosity'].max():.4f}",
-                  f"k / k_corr at {fine_n:g}, case packing": "-", f"k / k_corr at {fine_n:g}, mean": f"{at_fine.mean():.3f}",
-                  "scatter (sd)": f"{100 * sd / at_fine.mean():.1f} %", "case packing from the mean": "-",
-                  "k_corr / k limit, case packing": "-",
-                  "k_corr / k limit, mean": f"{limit_ratio.mean():.3f} +- {limit_ratio.std(ddof=1) / np.sqrt(len(packings)):.3f}",
-                  "limits": how}
-        if not case.empty:
-            index = case.index[0]
-            record[f"k / k_corr at {fine_n:g}, case packing"] = f"{at_fine[index]:.3f}"
-            record["case packing from the mean"] = f"{(at_fine[index] - at_fine.mean()) / sd:+.2f} sd" if sd > 0 else "-"
-            record["k_corr / k limit, case packing"] = f"{float(case[correlation].iloc[0]) / case_limit:.3f}"
-        records.append(record)
-    return pd.DataFrame(records) if records else None
+        if not case.empty and study is not None and study.method == "least squares":
+            scale = study.extrapolated / float(case["richardson"].iloc[0])
+            how = f"scaled by {scale:.3f}"
+        ensembles.append({"bed": bed, "packings": packings.assign(limit=packings["richardson"] * scale),
+                          "limits": how})
+    return ensembles
+
+
+def packing_scatter_numbers(ensemble: dict[str, Any], correlation: str) -> dict[str, float] | None:
+    """One ensemble of :func:`packing_ensembles` against ``correlation``: k / k_corr at the finer level
+    (``mean``, relative sample sd ``scatter``, the case packing's ``case`` and its ``case_distance`` in
+    sd; NaN without the case packing), k_corr over the limit (``case_limit_ratio``, the mean
+    ``limit_ratio`` and its standard error ``limit_ratio_error``). None if no packing has the
+    correlation."""
+    packings = ensemble["packings"]
+    if correlation not in packings:
+        return None
+    at_fine = packings["k_fine"] / packings[correlation]
+    limit_ratio = packings[correlation] / packings["limit"]
+    mean, sd = float(at_fine.mean()), float(at_fine.std(ddof=1))
+    numbers = {"mean": mean, "scatter": sd / mean, "case": float("nan"), "case_distance": float("nan"),
+               "case_limit_ratio": float("nan"), "limit_ratio": float(limit_ratio.mean()),
+               "limit_ratio_error": float(limit_ratio.std(ddof=1) / np.sqrt(len(packings)))}
+    case = packings.index[packings["seed"] == ensemble["bed"].packing_seed]
+    if len(case):
+        numbers["case"] = float(at_fine[case[0]])
+        numbers["case_distance"] = (numbers["case"] - mean) / sd if sd > 0 else float("nan")
+        numbers["case_limit_ratio"] = float(limit_ratio[case[0]])
+    return numbers
 
 
 def bed_correlation_table(table: pd.DataFrame) -> pd.DataFrame | None:
