@@ -38,12 +38,8 @@ __all__ = ["TIERS", "paper_tier", "quick_tier", "tier_specs"]
 
 
 def quick_tier() -> list[TierEntry]:
-    """CI and the default report: about two minutes of FEM on 2 cores (SPH: see its entries).
-
-    Extend it by appending entries as backends land; each entry is cheap at the
-    resolutions given (FEM times measured on this machine: sphere cell at 16, 15-30 s,
-    at 20, 37 s; every other run below 3 s).
-    """
+    """CI and the default report: every backend on cheap cases, each at resolutions whose runs take
+    seconds to tens of seconds on 2 cores (the measured times: the README's tier table)."""
     return [
         # Convergence of the FEM drag in the seed's cell.
         TierEntry((SEED_SPHERE,), ("fem",), (8.0, 12.0, 16.0, 20.0)),
