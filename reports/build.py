@@ -221,7 +221,7 @@ def _gci_tables(table: pd.DataFrame) -> tuple[list[tuple[str, pd.DataFrame]], li
         notes.append(f"GCI bed resolution study: {type(error).__name__}: {error}")
     else:
         if study is not None:
-            sph, _ = figures.bed_study_runs(table)
+            sph, _, _ = figures.bed_study_runs(table)
             tables.append(("packed bed D/dp = 5.2 study, sph: permeability (reference: finest FEM, same packing)",
                            _gci_row(study, bool(figures.resolved_mask(sph.tail(1)).all()))))
     return tables, notes
@@ -253,7 +253,7 @@ BED_DARCY_TITLE = "Packed-bed pressure gradient against superficial velocity (se
 BED_PROFILE_TITLE = "Packed-bed porosity and axial velocity against wall distance (seed Fig. 8 redone)"
 BED_TABLE_TITLE = "Packed beds: relative difference of each correlation from each backend's permeability"
 BED_RANKING_TITLE = "Packed beds: the correlations closest to each backend's permeability"
-BED_STUDY_TITLE = "Packed-bed resolution study: SPH against FEM on one packing"
+BED_STUDY_TITLE = "Packed-bed resolution study: SPH, FEM and LBM on one packing"
 BED_SWEEP_TITLE = "Packed beds: the SPH sweep's three finest levels against the LBM on the same packings"
 LBM_BED_STUDY_TITLE = "Packed beds: the LBM's resolution study per seed bed"
 BED_LBM_VERDICT_TITLE = "Packed beds: the correlations within the LBM's uncertainty"
@@ -339,9 +339,12 @@ CAPTIONS.update({
         "the mean k of beds like these; one 2.2 d_p slice of 50-1300 spheres is one draw from them."),
     BED_STUDY_TITLE: (
         "D/dp = 5.2, 3.25 d_p long (validation.study.instances.BED_STUDY): the same 75 spheres at every SPH "
-        "resolution and in the FEM mesh (spheres shrunk by 1 %). The Richardson value and its GCI are from "
-        "the three finest SPH runs (Celik et al. 2008); the dense-array benchmark "
-        "(benchmarks/sph_dense_array.py) says the SPH drag is recovered once d_p spans ~15 smoothing lengths."),
+        "resolution, in the FEM mesh (spheres shrunk by 1 %, which raises k by about 11 %: "
+        "docs/2026-12-13-fem-bed.md) and on the LBM's lattice (spheres whole, Bouzidi walls). The SPH's Richardson "
+        "value and its GCI are from its three finest runs (Celik et al. 2008); the dense-array benchmark "
+        "(benchmarks/sph_dense_array.py) says the SPH drag is recovered once d_p spans ~15 smoothing lengths. "
+        "The LBM's limit is Eca & Hoekstra's least squares over its levels and its band that of its finest run "
+        "(validation.study.claims.lbm_resolution_study)."),
 })
 
 
@@ -411,8 +414,9 @@ def collect_report(table: pd.DataFrame, tier: str) -> Report:
 
 
 def _bed_study_sentence(table: pd.DataFrame) -> str:
-    """What the bed resolution study of this campaign says about the SPH points, from its runs."""
-    sph, fem = figures.bed_study_runs(table)
+    """What the bed resolution study of this campaign says about the SPH points, from its runs:
+    against the finest FEM and, where the LBM's study of the same spheres exists, against its limit."""
+    sph, fem, _ = figures.bed_study_runs(table)
     if sph.empty or fem.empty:
         return "This campaign has no SPH and FEM runs of the bed resolution study to read the SPH points with."
     k_fem = float(fem["permeability"].iloc[-1])
@@ -420,8 +424,18 @@ def _bed_study_sentence(table: pd.DataFrame) -> str:
     spans = sph["d_p_over_h"].to_numpy(float) if "d_p_over_h" in sph else np.full(len(sph), np.nan)
     parts = [f"{r:.2f} x at {n:g} across (d_p = {s:.1f} h)"
              for r, n, s in zip(ratio, sph["resolution"].to_numpy(float), spans)]
-    return (f"On the study bed's packing (D/dp = 5.2) the SPH k against the finest FEM "
-            f"({fem['resolution'].iloc[-1]:g} elements per d_p) is " + ", ".join(parts) + ".")
+    sentence = (f"On the study bed's packing (D/dp = 5.2) the SPH k against the finest FEM "
+                f"({fem['resolution'].iloc[-1]:g} elements per d_p) is " + ", ".join(parts) + ".")
+    lbm = figures.bed_study_lbm(table)
+    if lbm is None:
+        return sentence + " This campaign has no LBM study of the same spheres (four levels or more)."
+    k_sph = float(sph["permeability"].iloc[-1])
+    levels = f"{lbm.resolutions[0]:g}-{lbm.resolutions[-1]:g}"
+    return (sentence + f" The LBM on the same spheres, whole ({levels} voxels per d_p), has the limit "
+            f"{lbm.extrapolated:.4g} m^2 (p {lbm.order:.2f}; its finest {lbm.finest:.4g}, band {100 * lbm.band:.1f} %): "
+            f"the finest SPH ({sph['resolution'].iloc[-1]:g} across) is {k_sph / lbm.finest:.3f} x the LBM's finest "
+            f"and {k_sph / lbm.extrapolated:.3f} x its limit, the finest FEM {k_fem / lbm.finest:.3f} x and "
+            f"{k_fem / lbm.extrapolated:.3f} x.")
 
 
 def _bed_sweep_sentence(table: pd.DataFrame) -> str:

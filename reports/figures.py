@@ -48,6 +48,7 @@ __all__ = [
     "bed_sweep_convergence",
     "bed_resolution_figure",
     "bed_study_convergence",
+    "bed_study_lbm",
     "bed_study_runs",
 ]
 
@@ -899,20 +900,31 @@ def bed_correlation_table(table: pd.DataFrame) -> pd.DataFrame | None:
     return pd.DataFrame(records)
 
 
-def bed_study_runs(table: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """(SPH, FEM) successful runs of the bed resolution study (validation.study.instances.BED_STUDY),
+def bed_study_runs(table: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
+    """(SPH, FEM, LBM) successful runs of the bed resolution study (validation.study.instances.BED_STUDY),
     sorted by resolution; empty frames where there are none."""
     from validation.claims import select_runs
     from validation.study.instances import BED_STUDY
 
     runs = []
-    for backend in ("sph", "fem"):
+    for backend in ("sph", "fem", "lbm"):
         rows = select_runs(table, BED_STUDY, backend)
         if not rows.empty:
             rows = rows[(rows["status"] == "ok") & rows["permeability"].notna()] if "permeability" in rows \
                 else rows.iloc[0:0]
         runs.append(rows)
-    return runs[0], runs[1]
+    return runs[0], runs[1], runs[2]
+
+
+def bed_study_lbm(table: pd.DataFrame):
+    """The LBM's resolution study of the study bed's 75 spheres, whole
+    (:func:`validation.study.claims.lbm_resolution_study` with four or more levels: Eca &
+    Hoekstra's least squares); None with fewer levels or without an error estimate."""
+    from validation.study.claims import lbm_resolution_study
+    from validation.study.instances import BED_STUDY
+
+    _, study = lbm_resolution_study(table, BED_STUDY, "permeability", minimum=4)
+    return None if study is None or study.band is None else study
 
 
 def bed_study_convergence(table: pd.DataFrame):
@@ -921,7 +933,7 @@ def bed_study_convergence(table: pd.DataFrame):
     fewer than three SPH resolutions or no FEM run."""
     from validation.convergence import convergence_study, spacing_from_counts
 
-    sph, fem = bed_study_runs(table)
+    sph, fem, _ = bed_study_runs(table)
     if len(sph) < 3 or fem.empty:
         return None
     return convergence_study(spacing_from_counts(sph["resolution"].to_numpy(float), 1),
@@ -929,14 +941,18 @@ def bed_study_convergence(table: pd.DataFrame):
 
 
 def bed_resolution_figure(table: pd.DataFrame) -> Figure | None:
-    """The SPH bed permeability against resolution beside the FEM on the same packing.
+    """The SPH bed permeability against resolution beside the FEM and the LBM on the same packing.
 
-    Left: k against particles across D (SPH) with the FEM values (one per mesh) as
-    lines and, where the SPH study is monotonic, its Richardson value with the fine-grid
-    GCI band. Right: |k_SPH / k_FEM - 1| against particles across D, log-log. None without
+    Left: k against lattice spacings across D (SPH particles; LBM voxels, D/dp voxels per
+    d_p), the FEM values (one per mesh) as lines, the SPH's Richardson value with the
+    fine-grid GCI band where its study is monotonic, and the LBM's least-squares limit with
+    the band of its finest run (:func:`bed_study_lbm`). Right: |k_SPH / k_ref - 1| against
+    particles across D, log-log, for the finest FEM and for the LBM's limit. None without
     SPH runs of the study.
     """
-    sph, fem = bed_study_runs(table)
+    from validation.study.instances import BED_STUDY
+
+    sph, fem, lbm = bed_study_runs(table)
     if sph.empty:
         return None
     n = sph["resolution"].to_numpy(float)
@@ -948,22 +964,41 @@ def bed_resolution_figure(table: pd.DataFrame) -> Figure | None:
     for number, (_, row) in enumerate(fem.iterrows()):
         ax.axhline(row["permeability"], color="C0", lw=0.8 + 0.5 * number, ls="--",
                    label=f"FEM, {row['resolution']:g} elements per d_p")
+    right = n.max()
+    if not lbm.empty:
+        realised = (lbm["lattice_voxels_per_diameter"].fillna(lbm["resolution"]) if "lattice_voxels_per_diameter" in lbm
+                    else lbm["resolution"]).to_numpy(float) * BED_STUDY.diameter_ratio
+        ax.plot(realised, lbm["permeability"].to_numpy(float), "s-", color="C3", ms=5, lw=0.8,
+                label="LBM, spheres whole (voxels across)")
+        right = max(right, realised.max())
+    # the limits to the right of every run they extrapolate
     study = bed_study_convergence(table)
     if study is not None and np.isfinite(study.extrapolated):
         band = study.uncertainty if np.isfinite(study.uncertainty) else 0.0  # absolute, >= 0
-        ax.errorbar([n.max() * 1.15], [study.extrapolated], yerr=[[band], [band]], fmt="D",
+        ax.errorbar([right * 1.1], [study.extrapolated], yerr=[[band], [band]], fmt="D",
                     color="C2", capsize=4, label=f"SPH Richardson (order {study.observed_order:.2f}) +- GCI")
-    ax.set_xlabel("SPH particles across the tube")
+    lbm_study = bed_study_lbm(table)
+    if lbm_study is not None:
+        band = lbm_study.band * lbm_study.finest  # the band is relative to the finest run
+        ax.errorbar([right * 1.18], [lbm_study.extrapolated], yerr=[[band], [band]], fmt="D", color="C3", capsize=4,
+                    label=f"LBM limit (p {lbm_study.order:.2f}) +- band of its finest")
+    ax.set_xlabel("SPH particles or LBM voxels across the tube")
     ax.set_ylabel("permeability k [m^2]")
     ax.set_title("Bed resolution study, D/dp = 5.2, one packing", fontsize=10)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7)
+    references = []
     if not fem.empty:
-        error = np.abs(k / float(fem["permeability"].iloc[-1]) - 1.0)
-        ax_err.loglog(n, error, "-", color="0.6", lw=0.8)
-        _points(ax_err.loglog, n, error, "o", resolved_mask(sph), "SPH against the finest FEM", ms=7, color="C1")
+        references.append(("the finest FEM (spheres shrunk)", float(fem["permeability"].iloc[-1]), "C0"))
+    if lbm_study is not None:
+        references.append(("the LBM's limit (spheres whole)", float(lbm_study.extrapolated), "C3"))
+    for label, reference, colour in references:
+        error = np.abs(k / reference - 1.0)
+        ax_err.loglog(n, error, "-", color=colour, lw=0.8)
+        _points(ax_err.loglog, n, error, "o", resolved_mask(sph), f"SPH against {label}", ms=7, color=colour)
+    if references:
         ax_err.set_xlabel("SPH particles across the tube")
-        ax_err.set_ylabel("|k_SPH / k_FEM - 1|")
+        ax_err.set_ylabel("|k_SPH / k_ref - 1|")
         ax_err.grid(True, which="both", alpha=0.3)
         ax_err.legend(fontsize=7)
     else:

@@ -166,6 +166,40 @@ def test_bed_sph_against_fem_claim_judges_the_finest_sph_run_and_reports_the_stu
     assert claims_module.claim_bed_sph_vs_fem(table[table["backend"] == "sph"]).passed is None
 
 
+def test_the_study_bed_sph_against_the_lbm_reads_both_finest_runs_and_says_when_the_lbm_does_not_fall():
+    from validation.study.instances import BED_STUDY, QUICK_BED
+
+    lbm = [_row(BED_STUDY, "lbm", n, permeability=k) for n, k in ((8, 2.48e-12), (12, 2.07e-12), (24, 1.86e-12))]
+    table = pd.DataFrame([_row(BED_STUDY, "sph", 64, permeability=2.4e-12, d_p_over_h=12.3),
+                          _row(BED_STUDY, "sph", 80, permeability=1.90e-12, d_p_over_h=15.4), *lbm,
+                          _row(QUICK_BED, "lbm", 32, permeability=1.0e-12)])  # another packing: ignored
+    claim = claims_module.claim_bed_sph_vs_lbm(table)
+    assert claim.measured == pytest.approx(1.90e-12) and claim.reference == pytest.approx(1.86e-12)
+    assert claim.passed is True and "d_p = 15.4 h" in claim.note and "not falling" not in claim.note
+    table.loc[1, "permeability"] = 2.03e-12  # the measured 80 across: 9 % above the LBM's finest
+    assert claims_module.claim_bed_sph_vs_lbm(table).passed is False
+    table.loc[3, "permeability"] = 1.8e-12  # a series that turns: said
+    assert "not falling" in claims_module.claim_bed_sph_vs_lbm(table).note
+    assert claims_module.claim_bed_sph_vs_lbm(table[table["backend"] == "sph"]).passed is None
+
+
+def test_the_lbm_against_the_fem_is_judged_on_both_packings_and_waits_for_the_second():
+    from validation.study.instances import BED_STUDY, QUICK_BED
+
+    rows = [_row(QUICK_BED, "lbm", 24, permeability=2.0e-12, lbm_wall="bouzidi"),
+            _row(QUICK_BED, "fem", 5, permeability=2.1e-12),
+            _row(BED_STUDY, "lbm", 16, permeability=1.95e-12), _row(BED_STUDY, "lbm", 24, permeability=1.6e-12),
+            _row(BED_STUDY, "fem", 6, permeability=2.0e-12)]
+    claim = claims_module.claim_lbm_bed_vs_fem(pd.DataFrame(rows))
+    # the study bed's finest LBM run is the pair farthest from the FEM: 0.8
+    assert claim.measured == pytest.approx(1.6e-12) and claim.reference == pytest.approx(2.0e-12)
+    assert claim.passed is False
+    assert "the quick packed bed: k_LBM / k_FEM = 0.952" in claim.note and "k_LBM / k_FEM = 0.800" in claim.note
+    rows[3]["permeability"] = 1.85e-12
+    assert claims_module.claim_lbm_bed_vs_fem(pd.DataFrame(rows)).passed is True
+    assert claims_module.claim_lbm_bed_vs_fem(pd.DataFrame(rows[:3])).passed is None
+
+
 def test_bed_ergun_claim_averages_the_large_ratios_and_says_how_resolved_they_are():
     from validation.study.instances import paper_beds
 

@@ -460,6 +460,30 @@ def test_bed_resolution_study_is_drawn_and_tabulated_against_the_fem_on_its_pack
     # two SPH runs are no study, and without SPH runs there is nothing to draw
     assert figures.bed_study_convergence(table.iloc[[2, 3, 4, 5]]) is None
     assert figures.bed_resolution_figure(table[table["backend"] == "fem"]) is None
+    assert "no LBM study of the same spheres" in build._caption(build.BED_STUDY_TITLE, table)
+
+
+def test_bed_resolution_study_reads_the_lbm_limit_on_the_same_spheres():
+    from validation.study.instances import BED_STUDY
+
+    k_fem, k_lbm = 2.0e-12, 1.8e-12
+    rows = [_row(BED_STUDY, "sph", n, permeability=k_fem * (1 + 40.0 / n**2)) for n in (24, 32, 48, 64)]
+    rows += [_row(BED_STUDY, "fem", 5, permeability=k_fem)]
+    # a second-order LBM series whose lattice realised other voxels per d_p than were asked for
+    realised = {8: 8.2, 12: 11.8, 16: 16.0, 24: 24.1}
+    rows += [_row(BED_STUDY, "lbm", n, permeability=k_lbm * (1 + 3.0 / m**2), lattice_voxels_per_diameter=m)
+             for n, m in realised.items()]
+    table = pd.DataFrame(rows)
+    lbm = figures.bed_study_lbm(table)
+    assert lbm.extrapolated == pytest.approx(k_lbm, rel=1e-9) and lbm.order == pytest.approx(2.0, rel=1e-6)
+    finest_sph, finest_lbm = k_fem * (1 + 40.0 / 64**2), k_lbm * (1 + 3.0 / 24.1**2)
+    caption = build._caption(build.BED_STUDY_TITLE, table)
+    assert f"limit {k_lbm:.4g} m^2" in caption
+    assert f"{finest_sph / finest_lbm:.3f} x the LBM's finest and {finest_sph / k_lbm:.3f} x its limit" in caption
+    assert f"the finest FEM {k_fem / finest_lbm:.3f} x and {k_fem / k_lbm:.3f} x" in caption
+    assert figures.bed_resolution_figure(table) is not None
+    # three LBM levels give no least-squares limit, and the caption says so
+    assert figures.bed_study_lbm(table[table["resolution"] != 8]) is None
 
 
 def test_figures_mark_unresolved_runs_with_open_markers():

@@ -527,26 +527,76 @@ def claim_lbm_poiseuille_order(table: pd.DataFrame) -> Claim:
 
 
 def claim_lbm_bed_vs_fem(table: pd.DataFrame) -> Claim:
-    """The LBM bed permeability at its finest resolution against the FEM's on the same packing."""
+    """The LBM bed permeability at its finest resolution against the FEM's, on each packing both run.
+
+    The two D/dp = 5.2 packings with an FEM study: the quick bed's (the case packing, 2.2 d_p)
+    and the study bed's (:data:`validation.study.instances.BED_STUDY`, 75 spheres). Measured:
+    the ratio k_LBM / k_FEM farthest from 1, every packing's in the note; not evaluated until
+    both packings have an LBM and an FEM run.
+    """
     name = "lbm-bed-k-vs-fem"
-    statement = ("LBM permeability of the quick bed's packing (D/dp = 5.2, spheres touching) at its finest "
-                 "resolution lies within 17 % of the FEM's on the same packing (spheres shrunk by 1 %)")
+    statement = ("LBM permeability of the D/dp = 5.2 packings of the quick bed and the study bed (spheres touching) "
+                 "at its finest resolution lies within 17 % of the FEM's on the same packing (spheres shrunk by 1 %)")
     tolerance = 0.17
     source = ("the estimated errors' sizes added, 11 + 2 + 3.8 % rounded up: FEM +11 % from the 1 % shrink and >= 2 % "
               "from the mesh (docs/2026-12-13-fem-bed.md); LBM Bouzidi walls +3.8 % at 24 voxels per d_p against the "
               f"limit of their series ({_LBM_NOTE}, \"Bouzidi walls on the beds\"; with half-way walls, -1.2 % from 16 "
               "to 24, the sum was 15 %)")
-    rows, lbm = finest_ok(table, QUICK_BED, "lbm", "permeability")
-    fem_rows, fem = finest_ok(table, QUICK_BED, "fem", "permeability")
-    read = {"quantity": "permeability", "runs": run_labels(rows, fem_rows)}
-    if lbm is None or fem is None:
+    pairs, all_rows = [], []
+    for label, case in (("the quick packed bed", QUICK_BED), ("the bed resolution study", BED_STUDY)):
+        rows, lbm = finest_ok(table, case, "lbm", "permeability")
+        fem_rows, fem = finest_ok(table, case, "fem", "permeability")
+        all_rows += [rows, fem_rows]
+        if lbm is None or fem is None:
+            read = {"quantity": "permeability", "runs": run_labels(*all_rows)}
+            return missing(name, statement, tolerance, source,
+                           why_missing(rows if lbm is None else fem_rows, "lbm" if lbm is None else "fem", label), **read)
+        pairs.append((label, lbm, fem, float(lbm["permeability"]) / float(fem["permeability"])))
+    read = {"quantity": "permeability", "runs": run_labels(*all_rows)}
+    worst = max(pairs, key=lambda pair: abs(pair[3] - 1.0))
+    note = "; ".join(f"{label}: k_LBM / k_FEM = {ratio:.3f} (LBM at {lbm['resolution']:g} voxels per d_p, "
+                     f"{lbm.get('lbm_wall')} walls; FEM at {fem['resolution']:g} elements per d_p)"
+                     for label, lbm, fem, ratio in pairs)
+    return judge(name, statement, float(worst[1]["permeability"]), float(worst[2]["permeability"]), tolerance, source,
+                 note=note, **read)
+
+
+def claim_bed_sph_vs_lbm(table: pd.DataFrame) -> Claim:
+    """The SPH bed permeability at the finest resolution of its study against the LBM's on the same spheres.
+
+    The study bed (:data:`validation.study.instances.BED_STUDY`) is where the SPH bed
+    threshold d_p >= 15.38 h was read off, against the FEM (claim sph-bed-k-vs-fem), whose 1 %
+    shrink raises its k by about 11 % (docs/2026-12-13-fem-bed.md). The LBM keeps the spheres
+    whole; this claim holds the threshold's 5 % against it, as claim
+    sph-beds-resolved-k-vs-lbm does on the sweep. With Bouzidi walls the LBM's k falls with
+    resolution, so its finest run lies above its limit and a ratio above 1 understates the
+    SPH's excess; the note names the LBM's series where it does not fall.
+    """
+    name = "sph-bed-k-vs-lbm"
+    statement = ("SPH permeability of the D/dp = 5.2 study bed at the finest resolution of its study (up to 80 "
+                 "particles across D) lies within 5 % of the LBM's finest on the same 75 spheres (spheres whole)")
+    tolerance = 0.05
+    source = ("5 %: the accuracy the SPH bed threshold states (validation.adapters.sph, RUNNERS), set on this bed "
+              "against the FEM; nothing is added for the LBM, whose Bouzidi series falls with resolution, so that "
+              "its error can only make the measured excess smaller (docs/2026-12-17-lbm.md, \"Bouzidi walls on the "
+              "beds\")")
+    rows, sph = finest_ok(table, BED_STUDY, "sph", "permeability")
+    lbm_rows, lbm = finest_ok(table, BED_STUDY, "lbm", "permeability")
+    read = {"quantity": "permeability", "runs": run_labels(rows, lbm_rows)}
+    if sph is None or lbm is None:
         return missing(name, statement, tolerance, source,
-                       why_missing(rows if lbm is None else fem_rows, "lbm" if lbm is None else "fem",
-                                   "the quick packed bed"), **read)
-    return judge(name, statement, float(lbm["permeability"]), float(fem["permeability"]), tolerance, source,
-                 note=f"LBM at {lbm['resolution']:g} voxels per d_p ({lbm.get('lbm_wall')} walls), FEM at "
-                      f"{fem['resolution']:g} elements per d_p; k_LBM / k_FEM = "
-                      f"{float(lbm['permeability']) / float(fem['permeability']):.3f}", **read)
+                       why_missing(rows if sph is None else lbm_rows, "sph" if sph is None else "lbm",
+                                   "the D/dp = 5.2 study bed"), **read)
+    lbm_ok = lbm_rows[(lbm_rows["status"] == "ok") & lbm_rows["permeability"].notna()].sort_values("resolution")
+    k_lbm = lbm_ok["permeability"].to_numpy(float)
+    span = sph.get("d_p_over_h", float("nan"))
+    note = (f"SPH at {sph['resolution']:g} across (d_p = {span:.1f} h), LBM at {lbm['resolution']:g} voxels per d_p; "
+            f"k_SPH / k_LBM = {float(sph['permeability']) / float(lbm['permeability']):.3f}; LBM k at "
+            + ", ".join(f"{r:g}: {v:.4g}" for r, v in zip(lbm_ok["resolution"], k_lbm)) + " m^2")
+    if len(k_lbm) > 1 and not np.all(np.diff(k_lbm) < 0.0):
+        note += " (not falling with resolution: the finest need not lie above the limit)"
+    return judge(name, statement, float(sph["permeability"]), float(lbm["permeability"]), tolerance, source,
+                 note=note, **read)
 
 
 #: The largest uncertainty (least-squares or fine-grid GCI, relative) at which an LBM array study
@@ -746,7 +796,8 @@ CLAIMS += [claim_bed_force_independence, claim_bed_porosity, claim_lbm_sphere_dr
 PAPER_BED_CLAIMS: list[Callable[[pd.DataFrame], Claim]] = [claim_lbm_bed_vs_fem, claim_lbm_beds_uncertainty,
                                                            claim_beds_steady,
                                                            claim_bed_ergun_large_ratio,
-                                                           claim_bed_sph_vs_fem, claim_beds_resolved_sph_vs_fem,
+                                                           claim_bed_sph_vs_fem, claim_bed_sph_vs_lbm,
+                                                           claim_beds_resolved_sph_vs_fem,
                                                            claim_beds_resolved_sph_vs_lbm]
 
 

@@ -20,6 +20,7 @@ __all__ = [
     "sph_bed_sweep_resolutions",
     "BED_STUDY",
     "BED_STUDY_FEM_RESOLUTIONS",
+    "BED_STUDY_LBM_RESOLUTIONS",
     "BED_STUDY_RESOLUTIONS",
     "BED_SUPERFICIAL_VELOCITY",
     "CYLINDER_FRACTIONS",
@@ -142,6 +143,13 @@ LBM_QUICK_BED_RESOLUTION = 8.0
 #: 24 per d_p is 7.1 million cells, steady by Anderson mixing in 2625 steps, 12.7 min on two threads
 #: here (docs/2026-12-17-lbm.md, "D/d_p = 15.1 at 24 voxels per d_p", "Four levels per bed").
 LBM_BED_RESOLUTIONS = (8.0, 12.0, 16.0, 24.0)
+#: Voxels per d_p of the LBM on the bed resolution study (BED_STUDY), beside its SPH and FEM: four
+#: levels for the least-squares band, 12 to 32.  At 8 this lattice's porosity is 0.006 above the
+#: packing's (0.4371 against 0.4310, about 6 % in k at d ln k / d eps = 3 / eps + 2 / (1 - eps)), and
+#: the fit over 8-24 falls back to p = 2 with a band of 14.8 %; over 12-32 it fits p = 1.96 with 3.1 %.
+#: 3.25 d_p is a whole number of voxels at each level; 444 s summed on one thread each, 5.2 GB at 32
+#: (docs/2026-12-17-lbm.md, "The bed resolution study's 75 spheres").
+BED_STUDY_LBM_RESOLUTIONS = (12.0, 16.0, 24.0, 32.0)
 #: The length of a long bed, in particle diameters: the longest of the bed-length study
 #: (benchmarks/bed_length.py), where porosity and k have stopped changing with the period to
 #: within the scatter between packing seeds (docs/2026-12-17-lbm.md, "The bed length").  The

@@ -7,6 +7,7 @@ from validation.cases import CylinderArray, Pipe, PlanePoiseuille, RectangularDu
 from validation.study.instances import (
     BED_STUDY,
     BED_STUDY_FEM_RESOLUTIONS,
+    BED_STUDY_LBM_RESOLUTIONS,
     BED_STUDY_RESOLUTIONS,
     CYLINDER_FRACTIONS,
     FEM_BED_SWEEP_RATIOS,
@@ -107,6 +108,9 @@ def paper_tier() -> list[TierEntry]:
         # the same packing (validation.study.claims.claim_bed_sph_vs_fem).
         TierEntry((BED_STUDY,), ("sph",), BED_STUDY_RESOLUTIONS),
         TierEntry((BED_STUDY,), ("fem",), BED_STUDY_FEM_RESOLUTIONS),
+        # and the LBM on the same 75 spheres, whole: the reference without the FEM's shrink
+        # (validation.study.claims.claim_bed_sph_vs_lbm, claim_lbm_bed_vs_fem)
+        TierEntry((BED_STUDY,), ("lbm",), BED_STUDY_LBM_RESOLUTIONS),
         # The lattice Boltzmann on Zick & Homsy's table and on every seed bed (the FEM's
         # packing, spheres not shrunk), with the quick bed beside the FEM's 3-5 per d_p.
         *(TierEntry(tuple(SphereArray(solid_fraction=c) for c in fractions), ("lbm",), resolutions)
