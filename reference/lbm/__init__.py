@@ -3,7 +3,8 @@
 :mod:`reference.lbm.geometry`: solids, voxelisation and link-wall distances (numpy
 only); :mod:`reference.lbm.solver`: :func:`solve_lbm` and :class:`LBMResult`;
 :mod:`reference.lbm.cases`: the cases of :mod:`reference.cases` and
-:func:`reference.bed.solve_packed_tube` on the lattice.  lbmpy is imported only
+:func:`reference.bed.solve_packed_tube` on the lattice; :mod:`reference.lbm.walls`: the
+walls' kernel on the CPU (lbmpy's links, applied in numba).  lbmpy is imported only
 when a solve runs, so importing this package never needs it.
 """
 

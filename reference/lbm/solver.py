@@ -38,6 +38,8 @@ MAGIC = 3.0 / 16.0
 #: wall treatments: interpolated (Bouzidi et al. 2001, linear), lbmpy's quadratic
 #: interpolated bounce-back, and plain half-way bounce-back (staircase)
 WALLS = ("bouzidi", "quadratic", "bounce-back")
+#: what applies the walls on the CPU (solve_lbm's ``wall_kernel``)
+WALL_KERNELS = ("numba", "lbmpy")
 
 #: default wall treatment; chosen from the sphere-array convergence study in
 #: ``docs/2026-12-17-lbm.md`` (see :func:`solve_lbm`)
@@ -626,7 +628,7 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
               max_steps=200_000, n_threads=1, max_memory_bytes=DEFAULT_MAX_MEMORY,
               max_mass_drift=1e-3, permeability_guess=None, fixed_loop_sizes=True,
               progress=False, lattice_force=None, steady_solver="time-stepping",
-              anderson_memory=8, anderson_stride=None, target="cpu"):
+              anderson_memory=8, anderson_stride=None, target="cpu", wall_kernel="numba"):
     """Steady Stokes flow through a periodic box of solids, and its permeability.
 
     Parameters
@@ -683,7 +685,8 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         Cap; :class:`LBMNotSteady` when reached before steady state.
     n_threads : int
         OpenMP threads of the stream-collide and walls' kernels (pystencils
-        ``CreateKernelConfig.cpu.openmp``; :func:`_set_boundary`); default 1, so that
+        ``CreateKernelConfig.cpu.openmp``; :func:`_set_boundary`), and numba threads of
+        the walls in numba (``wall_kernel``, at most NUMBA_NUM_THREADS); default 1, so that
         runs in parallel workers do not oversubscribe the cores (the harness passes the
         run's numba threads).  With the vector code two threads ran the 15.1 bed's box
         at 24 voxels per d_p at 44.5 MLUPS against 26.3 on one (``benchmarks/lbm.py
@@ -735,6 +738,13 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         mixing read and write them, and sent back before the next.  The lattice's PDFs
         (two arrays of 19 per cell) must fit in the device's free memory.  Not yet run
         on a GPU by this project: ``benchmarks/lbm_gpu.py`` compares it with the CPU.
+    wall_kernel : {"numba", "lbmpy"}
+        What applies Bouzidi and half-way walls on the CPU: the same links and rule as
+        lbmpy's kernel as one gather-scatter over flat offsets (:mod:`reference.lbm.walls`,
+        the default; the quadratic walls and the GPU keep lbmpy's), or lbmpy's kernel.  On
+        the D/d_p = 5.2 bed at 24 voxels per d_p (Bouzidi, one thread) the walls took
+        17.5 ms of a 42 ms step with lbmpy's kernel (docs/2026-12-17-lbm.md, "The walls'
+        kernel in numba").  The PDFs agree to round-off.
 
     Returns
     -------
@@ -752,6 +762,8 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         raise ValueError(f"wall must be one of {WALLS}, got {wall!r}")
     if target not in TARGETS:
         raise ValueError(f"target must be one of {TARGETS}, got {target!r}")
+    if wall_kernel not in WALL_KERNELS:
+        raise ValueError(f"wall_kernel must be one of {WALL_KERNELS}, got {wall_kernel!r}")
     if steady_solver not in STEADY_SOLVERS:
         raise ValueError(f"steady_solver must be one of {STEADY_SOLVERS}, got {steady_solver!r}")
     if steady_solver == "anderson" and not (isinstance(anderson_memory, int) and anderson_memory >= 1):
@@ -866,6 +878,10 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         return ghosted_solid
 
     _set_boundary(step, boundary, mask, n_threads if target == "cpu" else 1)
+    if target == "cpu" and wall_kernel == "numba" and wall != "quadratic":
+        from .walls import use_flat_walls
+
+        use_flat_walls(step, n_threads)
     dh = step.data_handling
 
     stencil = np.array(step.method.stencil, dtype=float)
@@ -995,5 +1011,5 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
 
 __all__ = ["LBMResult", "LBMUnavailable", "LBMNotSteady", "LBMUnstable", "Solids",
            "solve_lbm", "memory_estimate", "bytes_per_cell", "anderson_bytes_per_fluid_cell", "check_available",
-           "magic_odd_rate", "lattice_viscosity", "MAGIC", "WALLS", "DEFAULT_WALL", "STEADY_SOLVERS",
+           "magic_odd_rate", "lattice_viscosity", "MAGIC", "WALLS", "WALL_KERNELS", "DEFAULT_WALL", "STEADY_SOLVERS",
            "TARGETS", "check_gpu_available"]
