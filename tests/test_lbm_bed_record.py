@@ -24,6 +24,7 @@ def test_lbm_bed_velocity_profile_adds_up_to_the_superficial_velocity(lbm_availa
     # (tests/test_lbm_anderson.py has both sides)
     assert record["lbm_steady_solver"] == "anderson"
     assert record["lbm_target"] == "cpu"  # MPBED_LBM_TARGET unset
+    assert record["lbm_wall_kernel"] == "numba"
     assert abs(record["lbm_step_alternation"]) < 1e-6
     # the lattice the resolution studies read: whole voxels along the slice, near the resolution asked for
     voxels = record["lattice_voxels_per_diameter"]

@@ -33,6 +33,7 @@ def _result(wall_kernel, wall, bed):
 def test_numba_walls_give_lbmpys_flow_to_round_off(lbm_available, wall, bed):
     k_numba, numba_run = _result("numba", wall, bed)
     k_lbmpy, lbmpy_run = _result("lbmpy", wall, bed)
+    assert (numba_run.wall_kernel, lbmpy_run.wall_kernel) == ("numba", "lbmpy")
     assert numba_run.steps == lbmpy_run.steps
     assert k_numba == pytest.approx(k_lbmpy, rel=1e-12, abs=0.0)
     scale = np.abs(lbmpy_run.velocity).max()

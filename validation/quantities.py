@@ -118,6 +118,7 @@ QUANTITIES: dict[str, Quantity] = {
     "lbm_steady_solver": _Q("", "how the LBM reached steady state: time-stepping or anderson (mixing of strides)"),
     "lbm_threads": _Q("1", "OpenMP threads of the LBM kernel"),
     "lbm_target": _Q("", "where the LBM's lattice steps ran: cpu, or gpu (MPBED_LBM_TARGET)"),
+    "lbm_wall_kernel": _Q("", "what applied the LBM's walls: numba (reference.lbm.walls, lbmpy's links), or lbmpy"),
     "n_cells": _Q("1", "lattice cells of the box"),
     # packed beds
     "porosity": _Q("1", "exact porosity of the packing (fluid fraction of the tube slice)"),

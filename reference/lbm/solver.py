@@ -215,7 +215,8 @@ class LBMResult:
     ``check_interval`` is the stride, ``steady_change`` the range of the flow rate over the
     last quarter of the run (relative), ``flow_history`` has one entry per stride and
     ``fixed_point_residual`` is the last stride's change of the fluid PDFs relative to the
-    first's (NaN when time-stepped).  ``target`` is where the steps ran ("cpu" or "gpu").
+    first's (NaN when time-stepped).  ``target`` is where the steps ran ("cpu" or "gpu"),
+    ``wall_kernel`` what applied the walls ("numba": :mod:`reference.lbm.walls`; "lbmpy").
     """
 
     permeability: float
@@ -250,6 +251,7 @@ class LBMResult:
     steady_solver: str = "time-stepping"
     fixed_point_residual: float = math.nan
     target: str = "cpu"
+    wall_kernel: str = "lbmpy"
     velocity: np.ndarray = field(repr=False, compare=False)
     solid: np.ndarray = field(repr=False, compare=False)
     flow_history: tuple = field(default=(), repr=False, compare=False)
@@ -882,6 +884,8 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         from .walls import use_flat_walls
 
         use_flat_walls(step, n_threads)
+    else:
+        wall_kernel = "lbmpy"
     dh = step.data_handling
 
     stencil = np.array(step.method.stencil, dtype=float)
@@ -1005,6 +1009,7 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         mlups=fluid.size * steps / loop_time / 1e6,
         wall_time_s=time.perf_counter() - start, memory_estimate_bytes=estimate,
         n_threads=int(n_threads), step_alternation=alternation, steady_solver=steady_solver, target=target,
+        wall_kernel=wall_kernel,
         fixed_point_residual=fixed_point_residual, velocity=u * scale, solid=inner_solid,
         flow_history=tuple(zip(monitor.steps, monitor.flows)))
 

@@ -109,7 +109,7 @@ def _solver_record(result: Any) -> dict[str, Any]:
             "steady_change": float(result.steady_change), "lbm_wall": str(result.wall),
             "lbm_omega_even": float(result.omega_even), "lbm_step_alternation": float(result.step_alternation),
             "lbm_steady_solver": str(result.steady_solver), "lbm_threads": int(result.n_threads),
-            "lbm_target": str(result.target),
+            "lbm_target": str(result.target), "lbm_wall_kernel": str(result.wall_kernel),
             "n_cells": int(math.prod(result.shape))}
 
 
