@@ -72,7 +72,13 @@ from validation.campaign import LOG_NAME, THREADS_PER_RUN, campaign_executor, ca
 from validation.cases import CASES, Case, PackedBed, Pipe, PlanePoiseuille, RectangularDuct, SphereArray  # noqa: E402
 from validation.claims import Claim, evaluate_claims  # noqa: E402
 from validation.study.claims import LBM_BED_MAX_UNCERTAINTY, claims_for_tier  # noqa: E402
-from validation.study.instances import BED_STUDY, SEED_SPHERE  # noqa: E402
+from validation.study.instances import (  # noqa: E402
+    BED_STUDY,
+    FEM_MESH_ERROR,
+    FEM_SHRINK_EFFECT,
+    SEED_SPHERE,
+    SPH_BED_STATED_ACCURACY,
+)
 from validation.study.tiers import tier_specs  # noqa: E402
 from validation.tables import write_results  # noqa: E402
 
@@ -258,6 +264,7 @@ BED_SWEEP_TITLE = "Packed beds: the SPH sweep's three finest levels against the 
 LBM_BED_STUDY_TITLE = "Packed beds: the LBM's resolution study per seed bed"
 BED_LBM_VERDICT_TITLE = "Packed beds: the correlations within the LBM's uncertainty"
 BED_PACKING_SCATTER_TITLE = "Packed beds: the packing's scatter, the LBM on six packings of each D/dp"
+BED_SHARED_TITLE = "Packed beds: the FEM and the resolved SPH against the LBM on the same packing"
 #: the LBM beds' wall rule, in words (validation.adapters.lbm.BED_WALL)
 _LBM_BED_WALL_WORDS = {"bouzidi": "Bouzidi's interpolated walls at omega = 1",
                        "bounce-back": "half-way bounce-back walls"}[BED_WALL]
@@ -337,6 +344,16 @@ CAPTIONS.update({
         "within -2.9 to +2.4 % of their own four-level limits, an error the standard error leaves out: "
         "docs/2026-12-21-packing-scatter.md). A correlation gives "
         "the mean k of beds like these; one 2.2 d_p slice of 50-1300 spheres is one draw from them."),
+    BED_SHARED_TITLE: (
+        "Per packing that the LBM studied at four levels or more and the FEM or the resolved SPH (d_p >= 15.38 h) "
+        "ran too: the LBM's finest k, the band that its least-squares study puts around it (the table above) and "
+        "its limit; the finest FEM over the LBM's finest, and without its shrink (over 1 + "
+        f"{FEM_SHRINK_EFFECT:g}: its 1 % shrunk spheres raise k by about {100 * FEM_SHRINK_EFFECT:.0f} %, "
+        "docs/2026-12-13-fem-bed.md); the finest resolved SPH over the LBM's finest. 'inside': within the errors' "
+        f"sizes added, the LBM's band plus {100 * FEM_MESH_ERROR:.0f} % for the FEM's mesh (a lower bound of its "
+        f"error, k too low) or plus {100 * SPH_BED_STATED_ACCURACY:.0f} % for the SPH (the accuracy its resolution "
+        "threshold states). The claims lbm-bed-k-vs-fem, sph-bed-k-vs-lbm and sph-beds-resolved-k-vs-lbm judge "
+        "the same pairs with their own tolerances."),
     BED_STUDY_TITLE: (
         "D/dp = 5.2, 3.25 d_p long (validation.study.instances.BED_STUDY): the same 75 spheres at every SPH "
         "resolution, in the FEM mesh (spheres shrunk by 1 %, which raises k by about 11 %: "
@@ -389,6 +406,7 @@ def collect_report(table: pd.DataFrame, tier: str) -> Report:
     for title, make in ((LBM_BED_STUDY_TITLE, figures.lbm_bed_convergence),
                         (BED_LBM_VERDICT_TITLE, figures.bed_correlations_against_lbm),
                         (BED_PACKING_SCATTER_TITLE, figures.bed_packing_scatter),
+                        (BED_SHARED_TITLE, figures.bed_backends_on_shared_packings),
                         (BED_SWEEP_TITLE, figures.bed_sweep_convergence)):
         try:
             made = make(table)

@@ -47,6 +47,7 @@ __all__ = [
     "axial_core_flow_fraction",
     "bed_sweep_convergence",
     "bed_resolution_figure",
+    "bed_backends_on_shared_packings",
     "bed_study_convergence",
     "bed_study_lbm",
     "bed_study_runs",
@@ -571,6 +572,70 @@ def bed_sweep_convergence(table: pd.DataFrame) -> pd.DataFrame | None:
                  else float("nan"))
         record.update({"k_LBM finest [m^2]": k_lbm, "SPH finest / LBM": k[-1] / k_lbm,
                        "Richardson / LBM": record["Richardson [m^2]"] / k_lbm})
+        records.append(record)
+    return pd.DataFrame(records) if records else None
+
+
+def bed_backends_on_shared_packings(table: pd.DataFrame) -> pd.DataFrame | None:
+    """The FEM and the resolved SPH against the LBM's band, on each packing all of them ran.
+
+    One row per bed (the seed beds and the resolution study's, validation.study.instances)
+    with an LBM study of four levels or more (:func:`validation.study.claims.lbm_resolution_study`)
+    and an FEM run or a resolved SPH run of the same case.  The LBM's finest k and its band
+    (the exact k lies within finest x (1 +- band)), its limit, and over the finest: the finest
+    FEM, the FEM without its shrink (over 1 + FEM_SHRINK_EFFECT) and the finest resolved SPH.
+    "inside" where the ratio's distance from 1 is at most the sizes of the errors added: the
+    LBM's band plus FEM_MESH_ERROR (the unshrunk FEM), or plus SPH_BED_STATED_ACCURACY (the
+    SPH).  None without such packings.
+
+    >>> from validation.study.instances import BED_STUDY
+    >>> params = {f"param_{k}": v for k, v in BED_STUDY.parameters().items()}
+    >>> rows = [{"case": "packed-bed", "backend": "lbm", "resolution": n, "status": "ok",
+    ...          "permeability": 1e-12 * (1 + 3 / n**2), **params} for n in (12, 16, 24, 32)]
+    >>> rows.append({"case": "packed-bed", "backend": "fem", "resolution": 6, "status": "ok",
+    ...              "permeability": 1.11e-12, **params})
+    >>> row = bed_backends_on_shared_packings(pd.DataFrame(rows)).iloc[0]
+    >>> row["packing"], row["FEM unshrunk / LBM"], row["FEM inside"], row["SPH / LBM"]
+    ('D/dp = 5.2, 3.25 d_p, seed 0', '0.997', 'yes', '')
+    """
+    from validation.claims import finest_ok, select_runs
+    from validation.study.claims import lbm_resolution_study
+    from validation.study.instances import (
+        BED_STUDY,
+        FEM_MESH_ERROR,
+        FEM_SHRINK_EFFECT,
+        SPH_BED_STATED_ACCURACY,
+        paper_beds,
+    )
+
+    records = []
+    for bed in (*paper_beds(), BED_STUDY):
+        _, study = lbm_resolution_study(table, bed, "permeability", minimum=4)
+        if study is None or study.band is None:
+            continue
+        _, fem = finest_ok(table, bed, "fem", "permeability")
+        sph = _ok(select_runs(table, bed, "sph"))
+        if "permeability" in sph:
+            sph = sph[sph["permeability"].notna()]
+        sph = sph[resolved_mask(sph)] if not sph.empty else sph
+        if fem is None and sph.empty:
+            continue
+        record = {"packing": f"D/dp = {bed.diameter_ratio:g}, {bed.length_in_particle_diameters:g} d_p, "
+                             f"seed {bed.packing_seed}",
+                  "k_LBM finest [m^2]": study.finest, "LBM band [%]": round(100.0 * study.band, 1),
+                  "k_LBM limit [m^2]": study.extrapolated if study.extrapolated is not None else float("nan"),
+                  "FEM / LBM": "", "FEM unshrunk / LBM": "", "FEM inside": "", "SPH / LBM": "", "SPH inside": ""}
+        if fem is not None:
+            ratio = float(fem["permeability"]) / study.finest
+            unshrunk = ratio / (1.0 + FEM_SHRINK_EFFECT)
+            record.update({"FEM / LBM": f"{ratio:.3f} ({fem['resolution']:g} per d_p)",
+                           "FEM unshrunk / LBM": f"{unshrunk:.3f}",
+                           "FEM inside": "yes" if abs(unshrunk - 1.0) <= study.band + FEM_MESH_ERROR else "no"})
+        if not sph.empty:
+            finest = sph.sort_values("resolution").iloc[-1]
+            ratio = float(finest["permeability"]) / study.finest
+            record.update({"SPH / LBM": f"{ratio:.3f} ({finest['resolution']:g} across)",
+                           "SPH inside": "yes" if abs(ratio - 1.0) <= study.band + SPH_BED_STATED_ACCURACY else "no"})
         records.append(record)
     return pd.DataFrame(records) if records else None
 

@@ -486,6 +486,33 @@ def test_bed_resolution_study_reads_the_lbm_limit_on_the_same_spheres():
     assert figures.bed_study_lbm(table[table["resolution"] != 8]) is None
 
 
+def test_the_backends_are_set_against_the_lbms_band_on_the_packings_they_share():
+    from validation.study.instances import BED_STUDY, FEM_SHRINK_EFFECT, QUICK_BED
+
+    k_lbm = 2.0e-12
+    rows = [_row(QUICK_BED, "lbm", n, permeability=k_lbm * (1 + 4.0 / n**2)) for n in (8, 12, 16, 24)]
+    finest = k_lbm * (1 + 4.0 / 24**2)
+    band = figures.lbm_bed_convergence(pd.DataFrame(rows)).iloc[0]["band [%]"] / 100.0
+    # the FEM unshrunk just inside the band plus its mesh's 2 %, the SPH just outside the band plus 5 %
+    k_fem = finest * (1 + FEM_SHRINK_EFFECT) * (1 - band - 0.019)
+    rows += [_row(QUICK_BED, "fem", 5, permeability=k_fem),
+             _row(QUICK_BED, "sph", 80, permeability=finest * (1 + band + 0.051), resolved=True),
+             _row(QUICK_BED, "sph", 120, permeability=0.5 * finest, resolved=False)]  # not resolved: not read
+    # the study bed with its LBM but only an unresolved SPH run: no row
+    rows += [_row(BED_STUDY, "lbm", n, permeability=k_lbm * (1 + 4.0 / n**2)) for n in (12, 16, 24, 32)]
+    rows += [_row(BED_STUDY, "sph", 64, permeability=finest, resolved=False)]
+    shared = figures.bed_backends_on_shared_packings(pd.DataFrame(rows))
+    assert shared["packing"].tolist() == ["D/dp = 5.2, 2.2 d_p, seed 0"]
+    row = shared.iloc[0]
+    assert row["k_LBM finest [m^2]"] == pytest.approx(finest)
+    assert row["FEM / LBM"] == f"{k_fem / finest:.3f} (5 per d_p)" and row["FEM inside"] == "yes"
+    assert row["FEM unshrunk / LBM"] == f"{1 - band - 0.019:.3f}"
+    assert row["SPH / LBM"].endswith("(80 across)") and row["SPH inside"] == "no"
+    assert build.BED_SHARED_TITLE in [title for title, _ in build.collect_report(pd.DataFrame(rows), "paper").tables]
+    # three LBM levels are no band to judge against
+    assert figures.bed_backends_on_shared_packings(pd.DataFrame(rows[1:4] + rows[4:7])) is None
+
+
 def test_figures_mark_unresolved_runs_with_open_markers():
     rows = pd.DataFrame({"resolved": [True, False, None, np.nan]})
     assert figures.resolved_mask(rows).tolist() == [True, False, False, False]

@@ -25,6 +25,8 @@ __all__ = [
     "BED_SUPERFICIAL_VELOCITY",
     "CYLINDER_FRACTIONS",
     "FEM_BED_SWEEP_RATIOS",
+    "FEM_MESH_ERROR",
+    "FEM_SHRINK_EFFECT",
     "LBM_BED_RESOLUTIONS",
     "LBM_LONG_BED_RESOLUTIONS",
     "LONG_BED_LENGTH",
@@ -45,6 +47,7 @@ __all__ = [
     "SEED_FIGURE3_RE",
     "SEED_SPHERE",
     "SEED_SPH_RESOLUTION",
+    "SPH_BED_STATED_ACCURACY",
     "STEADY_CHANNEL",
     "long_beds",
     "packing_ensemble",
@@ -143,6 +146,15 @@ LBM_QUICK_BED_RESOLUTION = 8.0
 #: 24 per d_p is 7.1 million cells, steady by Anderson mixing in 2625 steps, 12.7 min on two threads
 #: here (docs/2026-12-17-lbm.md, "D/d_p = 15.1 at 24 voxels per d_p", "Four levels per bed").
 LBM_BED_RESOLUTIONS = (8.0, 12.0, 16.0, 24.0)
+#: How much the FEM's 1 % sphere shrink (validation.adapters.fem.FEM_BED_SHRINK) raises a bed's k over
+#: the touching bed's, relative: +11 %, from k at shrinks of 0.5, 1 and 2 % extrapolated to none on the
+#: D/dp = 5.2 packing (docs/2026-12-13-fem-bed.md, "The mesh and the shrink").
+FEM_SHRINK_EFFECT = 0.11
+#: The FEM bed mesh's error, relative, as a lower bound (k too low: the gaps near the contacts keep
+#: adding flow as the mesh refines; docs/2026-12-13-fem-bed.md): the size the comparisons add for it.
+FEM_MESH_ERROR = 0.02
+#: The accuracy the SPH bed threshold d_p >= 15.38 h states (validation.adapters.sph, RUNNERS[PackedBed]).
+SPH_BED_STATED_ACCURACY = 0.05
 #: Voxels per d_p of the LBM on the bed resolution study (BED_STUDY), beside its SPH and FEM: four
 #: levels for the least-squares band, 12 to 32.  At 8 this lattice's porosity is 0.006 above the
 #: packing's (0.4371 against 0.4310, about 6 % in k at d ln k / d eps = 3 / eps + 2 / (1 - eps)), and
