@@ -9,6 +9,7 @@ each tier's campaign is meant to evaluate. The cases they read are the named ins
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Callable
 
 import numpy as np
@@ -38,6 +39,8 @@ from validation.references import reference_values
 from validation.study.instances import (
     BED_STUDY,
     CYLINDER_FRACTIONS,
+    FEM_MESH_ERROR,
+    FEM_SHRINK_EFFECT,
     LBM_CYLINDER_FRACTIONS,
     LINEARITY_BED,
     PAPER_CYLINDER_FRACTIONS,
@@ -47,6 +50,7 @@ from validation.study.instances import (
     SEED_BED_RESOLUTION,
     SEED_SPH_RESOLUTION,
     SEED_SPHERE,
+    SPH_BED_STATED_ACCURACY,
     STEADY_CHANNEL,
     paper_beds,
 )
@@ -473,8 +477,8 @@ def claim_beds_resolved_sph_vs_lbm(table: pd.DataFrame) -> Claim:
     """
     name = "sph-beds-resolved-k-vs-lbm"
     statement = ("Resolved SPH (d_p >= 15.38 h) gives the permeability of the LBM at its finest on the same packing "
-                 "(spheres whole) within 5 % at every seed bed where both ran")
-    tolerance = 0.05
+                 f"(spheres whole) within {100 * SPH_BED_STATED_ACCURACY:.0f} % at every seed bed where both ran")
+    tolerance = SPH_BED_STATED_ACCURACY
     source = ("5 %: the accuracy the SPH bed threshold states (validation.adapters.sph, RUNNERS); nothing is added for "
               "the LBM: with Bouzidi walls its k falls monotonically with resolution (5.2: 8-48 voxels per d_p, 6.6: "
               "8-32), so its error can only make the measured excess smaller (the finest tier run lies ~4 % above the "
@@ -526,6 +530,11 @@ def claim_lbm_poiseuille_order(table: pd.DataFrame) -> Claim:
         "(order 2); 0.2 allows the Bouzidi walls' measured 2.04-2.14")
 
 
+#: How far the LBM's finest tier run of a bed lies above the limit of its series: +3.8 % at D/dp = 5.2,
+#: 24 voxels per d_p, Bouzidi walls (docs/2026-12-17-lbm.md, "Bouzidi walls on the beds").
+_LBM_BED_FINEST_ABOVE_LIMIT = 0.038
+
+
 def claim_lbm_bed_vs_fem(table: pd.DataFrame) -> Claim:
     """The LBM bed permeability at its finest resolution against the FEM's, on each packing both run.
 
@@ -535,11 +544,14 @@ def claim_lbm_bed_vs_fem(table: pd.DataFrame) -> Claim:
     both packings have an LBM and an FEM run.
     """
     name = "lbm-bed-k-vs-fem"
+    # the estimated errors' sizes added, rounded up to a whole per cent
+    tolerance = math.ceil(100 * (FEM_SHRINK_EFFECT + FEM_MESH_ERROR + _LBM_BED_FINEST_ABOVE_LIMIT) - 1e-9) / 100
     statement = ("LBM permeability of the D/dp = 5.2 packings of the quick bed and the study bed (spheres touching) "
-                 "at its finest resolution lies within 17 % of the FEM's on the same packing (spheres shrunk by 1 %)")
-    tolerance = 0.17
-    source = ("the estimated errors' sizes added, 11 + 2 + 3.8 % rounded up: FEM +11 % from the 1 % shrink and >= 2 % "
-              "from the mesh (docs/2026-12-13-fem-bed.md); LBM Bouzidi walls +3.8 % at 24 voxels per d_p against the "
+                 f"at its finest resolution lies within {100 * tolerance:.0f} % of the FEM's on the same packing "
+                 "(spheres shrunk by 1 %)")
+    source = (f"the estimated errors' sizes added, rounded up: FEM +{100 * FEM_SHRINK_EFFECT:.0f} % from the 1 % "
+              f"shrink and >= {100 * FEM_MESH_ERROR:.0f} % from the mesh (docs/2026-12-13-fem-bed.md); LBM Bouzidi walls "
+              f"+{100 * _LBM_BED_FINEST_ABOVE_LIMIT:.1f} % at 24 voxels per d_p against the "
               f"limit of their series ({_LBM_NOTE}, \"Bouzidi walls on the beds\"; with half-way walls, -1.2 % from 16 "
               "to 24, the sum was 15 %)")
     pairs, all_rows = [], []
@@ -574,8 +586,9 @@ def claim_bed_sph_vs_lbm(table: pd.DataFrame) -> Claim:
     """
     name = "sph-bed-k-vs-lbm"
     statement = ("SPH permeability of the D/dp = 5.2 study bed at the finest resolution of its study (up to 80 "
-                 "particles across D) lies within 5 % of the LBM's finest on the same 75 spheres (spheres whole)")
-    tolerance = 0.05
+                 f"particles across D) lies within {100 * SPH_BED_STATED_ACCURACY:.0f} % of the LBM's finest on the same 75 "
+                 "spheres (spheres whole)")
+    tolerance = SPH_BED_STATED_ACCURACY
     source = ("5 %: the accuracy the SPH bed threshold states (validation.adapters.sph, RUNNERS), set on this bed "
               "against the FEM; nothing is added for the LBM, whose Bouzidi series falls with resolution, so that "
               "its error can only make the measured excess smaller (docs/2026-12-17-lbm.md, \"Bouzidi walls on the "
