@@ -343,7 +343,9 @@ CAPTIONS.update({
         "by the case packing's ratio of its least-squares limit to its own two-level value; on nine packings "
         "within -2.9 to +2.4 % of their own four-level limits, an error the standard error leaves out: "
         "docs/2026-12-21-packing-scatter.md). A correlation gives "
-        "the mean k of beds like these; one 2.2 d_p slice of 50-1300 spheres is one draw from them."),
+        "the mean k of beds like these; one 2.2 d_p slice of 50-1300 spheres is one draw from them. The long beds "
+        "(8.8 d_p, validation.study.instances.long_packing_ensemble, D/dp up to 7.5) have rows of their own; with "
+        "two levels on every packing, their limits are the two-level values alone."),
     BED_SHARED_TITLE: (
         "Per packing that the LBM studied at four levels or more and the FEM or the resolved SPH (d_p >= 15.38 h) "
         "ran too: the LBM's finest k, the band that its least-squares study puts around it (the table above) and "
@@ -541,16 +543,26 @@ def _core_flow_sentence(table: pd.DataFrame) -> str:
 
 def _packing_scatter_sentence(table: pd.DataFrame) -> str:
     """The packings' scatter, the case packings' place in it and each correlation's k over the packings'
-    mean limit, from the table (reports.figures.packing_ensembles)."""
-    from validation.beds.correlations import WALL_CORRELATIONS
+    mean limit, for the slices and then for the long beds, from the table (reports.figures.packing_ensembles)."""
+    from validation.study.instances import paper_beds
 
     ensembles = figures.packing_ensembles(table)
-    reichelt = [(e["bed"].diameter_ratio, figures.packing_scatter_numbers(e, "Reichelt")) for e in ensembles]
-    reichelt = [(ratio, numbers) for ratio, numbers in reichelt if numbers is not None]
+    slices = set(paper_beds())
+    return (_ensemble_sentence([e for e in ensembles if e["bed"] in slices], "In this campaign")
+            + _ensemble_sentence([e for e in ensembles if e["bed"] not in slices], "On the long beds"))
+
+
+def _ensemble_sentence(ensembles: list, opening: str) -> str:
+    from validation.beds.correlations import WALL_CORRELATIONS
+
+    reichelt = [(e["bed"], figures.packing_scatter_numbers(e, "Reichelt"), e["limits"]) for e in ensembles]
+    reichelt = [(bed, numbers, limits) for bed, numbers, limits in reichelt if numbers is not None]
     if not reichelt:
         return ""
-    scatter = [100 * numbers["scatter"] for _, numbers in reichelt]
-    far = [f"{ratio:g}" for ratio, numbers in reichelt if abs(numbers["case_distance"]) > 1.0]
+    scatter = [100 * numbers["scatter"] for _, numbers, _ in reichelt]
+    far = [f"{bed.diameter_ratio:g}" for bed, numbers, _ in reichelt if abs(numbers["case_distance"]) > 1.0]
+    lengths = sorted({f"{bed.length_in_particle_diameters:g}" for bed, _, _ in reichelt})
+    unscaled = sum(limits == "two levels" for _, _, limits in reichelt)
     parts = []
     for name in ("Ergun", *WALL_CORRELATIONS):
         means = [n["limit_ratio"] for n in (figures.packing_scatter_numbers(e, name) for e in ensembles) if n is not None]
@@ -558,9 +570,12 @@ def _packing_scatter_sentence(table: pd.DataFrame) -> str:
             parts.append(f"{name} {min(means):.3f}-{max(means):.3f}")
     far_text = (f"more than one standard deviation from the mean at D/dp = {', '.join(far)}" if far else
                 "within one standard deviation of the mean at every D/dp")
-    return (f" In this campaign ({len(reichelt)} D/dp): the packings scatter by {min(scatter):.1f}-{max(scatter):.1f} % "
-            f"(one standard deviation of k / k_Reichelt), and the case packing lies {far_text}. Each correlation's k "
-            "over the packings' mean limit, its range over the D/dp: " + "; ".join(parts) + ".")
+    limits_text = (f"; the limits of {unscaled} of them are two-level values alone, which ran up to 6 % high on the "
+                   "slices where the order is below 2 (docs/2026-12-21-packing-scatter.md)" if unscaled else "")
+    return (f" {opening} ({len(reichelt)} D/dp, {' and '.join(lengths)} d_p long{limits_text}): the packings scatter by "
+            f"{min(scatter):.1f}-{max(scatter):.1f} % (one standard deviation of k / k_Reichelt), and the case packing "
+            f"lies {far_text}. Each correlation's k over the packings' mean limit, its range over the D/dp: "
+            + "; ".join(parts) + ".")
 
 
 #: Captions that quote numbers are computed from the campaign table they describe.

@@ -813,8 +813,8 @@ PACKING_SCATTER_MIN_PACKINGS = 3
 def bed_packing_scatter(table: pd.DataFrame, correlation: str = "Reichelt") -> pd.DataFrame | None:
     """How far one packing stands from others of the same D/dp, by the LBM, against a correlation.
 
-    Per seed bed (validation.study.instances.paper_beds) with LBM runs at both
-    LBM_PACKING_ENSEMBLE_RESOLUTIONS on at least PACKING_SCATTER_MIN_PACKINGS of its packings
+    Per seed bed (validation.study.instances.paper_beds, then the long beds of long_beds) with
+    LBM runs at both LBM_PACKING_ENSEMBLE_RESOLUTIONS on at least PACKING_SCATTER_MIN_PACKINGS of its packings
     (the case packing, seed 0, and PACKING_ENSEMBLE_SEEDS): k / k_corr at the finer level for
     the case packing and over the packings (mean, sample standard deviation, and the case
     packing's distance from the mean in standard deviations); then k_corr over the LBM's limit.
@@ -852,7 +852,8 @@ def bed_packing_scatter(table: pd.DataFrame, correlation: str = "Reichelt") -> p
             continue
         packings = ensemble["packings"]
         records.append({
-            "D/dp": f"{ensemble['bed'].diameter_ratio:g}", "packings": len(packings),
+            "D/dp": f"{ensemble['bed'].diameter_ratio:g}",
+            "length [d_p]": f"{ensemble['bed'].length_in_particle_diameters:g}", "packings": len(packings),
             "porosity": f"{packings['porosity'].min():.4f}-{packings['porosity'].max():.4f}",
             f"k / k_corr at {fine_n:g}, case packing": text(numbers["case"], ".3f"),
             f"k / k_corr at {fine_n:g}, mean": f"{numbers['mean']:.3f}",
@@ -866,15 +867,16 @@ def bed_packing_scatter(table: pd.DataFrame, correlation: str = "Reichelt") -> p
 
 
 def packing_ensembles(table: pd.DataFrame) -> list[dict[str, Any]]:
-    """Per seed bed with at least PACKING_SCATTER_MIN_PACKINGS packings run at both ensemble levels:
+    """Per seed bed, the slices (paper_beds) then the long beds (long_beds), with at least
+    PACKING_SCATTER_MIN_PACKINGS packings run at both ensemble levels:
     ``bed``, ``packings`` (one row per packing: seed, porosity, k at both levels, the two-level value,
     ``limit`` [m^2] and the correlations' k) and ``limits`` (how the limits were found), as
     :func:`bed_packing_scatter` describes."""
     from validation.study.claims import lbm_resolution_study
-    from validation.study.instances import paper_beds
+    from validation.study.instances import long_beds, paper_beds
 
     ensembles = []
-    for bed in paper_beds():
+    for bed in (*paper_beds(), *long_beds()):
         packings = _packing_ensemble_rows(table, bed)
         if len(packings) < PACKING_SCATTER_MIN_PACKINGS:
             continue

@@ -440,6 +440,32 @@ def test_the_packing_scatter_sets_each_case_packing_among_others_of_its_d_dp():
     assert figures.bed_packing_scatter(table[table["param_packing_seed"] <= 1]) is None
 
 
+def test_the_long_beds_packings_get_their_own_rows_and_sentence_with_two_level_limits():
+    import dataclasses
+
+    from validation.study.instances import PACKING_ENSEMBLE_SEEDS, long_beds, paper_beds
+
+    k0 = 2e-12
+    m = np.array([1.0, 1.1, 0.9, 1.05, 0.95, 1.2])
+
+    def rows_of(bed, factor_of_k):
+        return [_row(dataclasses.replace(bed, packing_seed=seed), "lbm", n, permeability=k0 * f * factor_of_k *
+                     (1 + 3.0 / n**2), porosity=0.42, ergun_permeability=1.3 * k0, k_reichelt=k0)
+                for seed, f in zip((0, *PACKING_ENSEMBLE_SEEDS), m) for n in (8, 12)]
+
+    table = pd.DataFrame(rows_of(paper_beds()[0], 1.0) + rows_of(long_beds()[0], 0.9))
+    scatter = figures.bed_packing_scatter(table)
+    assert scatter[["D/dp", "length [d_p]"]].values.tolist() == [["5.2", "2.2"], ["5.2", "8.8"]]
+    long_row = scatter.iloc[1]
+    # exact second order, so the two-level limits are k0 m 0.9 and Reichelt over them 1 / (0.9 m)
+    assert long_row["limits"] == "two levels"
+    assert long_row["k_corr / k limit, mean"].startswith(f"{np.mean(1 / (0.9 * m)):.3f} +- ")
+    caption = build._caption(build.BED_PACKING_SCATTER_TITLE, table)
+    assert "In this campaign (1 D/dp, 2.2 d_p long; the limits of 1 of them are two-level values alone" in caption
+    assert "On the long beds (1 D/dp, 8.8 d_p long; the limits of 1 of them" in caption
+    assert f"Ergun {np.mean(1.3 / (0.9 * m)):.3f}-{np.mean(1.3 / (0.9 * m)):.3f}" in caption
+
+
 def test_bed_resolution_study_is_drawn_and_tabulated_against_the_fem_on_its_packing():
     from validation.study.instances import BED_STUDY, QUICK_BED
 

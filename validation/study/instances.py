@@ -30,6 +30,7 @@ __all__ = [
     "LBM_BED_RESOLUTIONS",
     "LBM_LONG_BED_RESOLUTIONS",
     "LONG_BED_LENGTH",
+    "LONG_PACKING_ENSEMBLE_MAX_RATIO",
     "LBM_PACKING_ENSEMBLE_RESOLUTIONS",
     "PACKING_ENSEMBLE_SEEDS",
     "LBM_CHANNEL_RESOLUTIONS",
@@ -50,6 +51,7 @@ __all__ = [
     "SPH_BED_STATED_ACCURACY",
     "STEADY_CHANNEL",
     "long_beds",
+    "long_packing_ensemble",
     "packing_ensemble",
     "paper_beds",
     "paper_bed",
@@ -207,6 +209,25 @@ def packing_ensemble() -> tuple[PackedBed, ...]:
     (40, 5.2, 1)
     """
     return tuple(dataclasses.replace(bed, packing_seed=seed) for bed in paper_beds() for seed in PACKING_ENSEMBLE_SEEDS)
+
+
+#: The largest D/dp whose long bed (long_beds) the ensemble repeats on PACKING_ENSEMBLE_SEEDS: up
+#: to 7.5 the slices' ensemble finds Reichelt 6-17 % low, and six long packings each moved that by
+#: 3.5-10 % (docs/2026-12-21-packing-scatter.md, "Long beds move the small ratios"); beyond, the
+#: slices agree with Reichelt within 3.2 % and a long bed is 4-10 times a slice's cells (15.1 at 12
+#: voxels per d_p: about 18 min a run here).
+LONG_PACKING_ENSEMBLE_MAX_RATIO = 7.5
+
+
+def long_packing_ensemble() -> tuple[PackedBed, ...]:
+    """The long beds of :func:`long_beds` up to LONG_PACKING_ENSEMBLE_MAX_RATIO on PACKING_ENSEMBLE_SEEDS.
+
+    >>> beds = long_packing_ensemble()
+    >>> len(beds), beds[-1].diameter_ratio, beds[-1].length_in_particle_diameters, beds[-1].packing_seed
+    (20, 7.5, 8.8, 5)
+    """
+    return tuple(dataclasses.replace(bed, packing_seed=seed) for bed in long_beds()
+                 if bed.diameter_ratio <= LONG_PACKING_ENSEMBLE_MAX_RATIO for seed in PACKING_ENSEMBLE_SEEDS)
 
 
 def paper_bed(diameter_ratio: float) -> PackedBed:

@@ -29,6 +29,7 @@ from validation.study.instances import (
     SEED_SPHERE,
     STEADY_CHANNEL,
     long_beds,
+    long_packing_ensemble,
     packing_ensemble,
     paper_beds,
     seed_re_sweep,
@@ -126,6 +127,9 @@ def paper_tier() -> list[TierEntry]:
         # and on five more packings of each seed ratio, beside the case packing: the packing's scatter
         # against the LBM's band (reports.figures.bed_packing_scatter)
         TierEntry(packing_ensemble(), ("lbm",), LBM_PACKING_ENSEMBLE_RESOLUTIONS),
+        # and on as many packings of the long beds up to D/dp = 7.5, where the slices' period moves k the most
+        # (validation.study.instances.LONG_PACKING_ENSEMBLE_MAX_RATIO)
+        TierEntry(long_packing_ensemble(), ("lbm",), LBM_PACKING_ENSEMBLE_RESOLUTIONS),
     ]
 
 
