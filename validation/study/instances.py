@@ -214,8 +214,8 @@ def packing_ensemble() -> tuple[PackedBed, ...]:
 #: The largest D/dp whose long bed (long_beds) the ensemble repeats on PACKING_ENSEMBLE_SEEDS: up
 #: to 7.5 the slices' ensemble finds Reichelt 6-17 % low, and six long packings each moved that by
 #: 3.5-10 % (docs/2026-12-21-packing-scatter.md, "Long beds move the small ratios"); beyond, the
-#: slices agree with Reichelt within 3.2 % and a long bed is 4-10 times a slice's cells (15.1 at 12
-#: voxels per d_p: about 18 min a run here).
+#: slices agree with Reichelt within 3.2 % and a long bed is four times a slice's cells (15.1 at 12
+#: voxels per d_p: 456 s on one thread; docs/2026-12-17-lbm.md, "The LBM part of the paper tier with the walls in numba").
 LONG_PACKING_ENSEMBLE_MAX_RATIO = 7.5
 
 
