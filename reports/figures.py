@@ -667,8 +667,7 @@ def lbm_bed_convergence(table: pd.DataFrame) -> pd.DataFrame | None:
             continue
         ok = _ok(rows)
         ok = ok[ok["permeability"].notna()].sort_values("resolution")
-        realised = (ok["lattice_voxels_per_diameter"].fillna(ok["resolution"]) if "lattice_voxels_per_diameter" in ok
-                    else ok["resolution"]).to_numpy(float)
+        realised = _realised_resolutions(ok)
         extrapolated = study.extrapolated if study.extrapolated is not None else float("nan")
         records.append({
             "D/dp": bed.diameter_ratio,
@@ -768,6 +767,13 @@ def bed_correlations_against_lbm(table: pd.DataFrame) -> pd.DataFrame | None:
 #: (:func:`bed_packing_scatter`): the case packings' four-level fits give 1.6-2.1
 #: (docs/2026-12-17-lbm.md, "The paper tier's beds with Bouzidi walls").
 PACKING_ENSEMBLE_ORDER = 2.0
+
+
+def _realised_resolutions(rows: pd.DataFrame) -> np.ndarray:
+    """Per LBM run of ``rows``, the voxels per d_p the lattice realised, else the resolution asked for."""
+    if "lattice_voxels_per_diameter" not in rows:
+        return rows["resolution"].to_numpy(float)
+    return rows["lattice_voxels_per_diameter"].fillna(rows["resolution"]).to_numpy(float)
 
 
 def _realised_voxels(row: pd.Series, nominal: float) -> float:
@@ -1033,8 +1039,7 @@ def bed_resolution_figure(table: pd.DataFrame) -> Figure | None:
                    label=f"FEM, {row['resolution']:g} elements per d_p")
     right = n.max()
     if not lbm.empty:
-        realised = (lbm["lattice_voxels_per_diameter"].fillna(lbm["resolution"]) if "lattice_voxels_per_diameter" in lbm
-                    else lbm["resolution"]).to_numpy(float) * BED_STUDY.diameter_ratio
+        realised = _realised_resolutions(lbm) * BED_STUDY.diameter_ratio
         ax.plot(realised, lbm["permeability"].to_numpy(float), "s-", color="C3", ms=5, lw=0.8,
                 label="LBM, spheres whole (voxels across)")
         right = max(right, realised.max())

@@ -72,10 +72,7 @@ class FlatWalls:
         self.first_weight = np.ascontiguousarray(first_weight[order], dtype=np.float64)
         self.second_weight = np.ascontiguousarray(second_weight[order], dtype=np.float64)
         self.shape, self.strides = tuple(shape), tuple(strides)
-        self.span = 1 + sum((n - 1) * s for n, s in zip(self.shape, self._element_strides()))
-
-    def _element_strides(self):
-        return tuple(s // 8 for s in self.strides)
+        self.span = 1 + sum((n - 1) * s for n, s in zip(self.shape, _element_strides(self.strides)))
 
     @property
     def n_links(self) -> int:
@@ -92,8 +89,19 @@ class FlatWalls:
 
     def apply(self, pdfs: np.ndarray) -> None:
         """Write every link's PDF in ``pdfs`` (in place), from the post-collision PDFs there."""
-        _apply_links(self.flat_view(pdfs), self.written, self.first, self.second, self.first_weight,
-                     self.second_weight)
+        self.apply_flat(self.flat_view(pdfs))
+
+    def apply_flat(self, flat: np.ndarray) -> None:
+        """:meth:`apply` on a view from :meth:`flat_view`, made once per array, not per step."""
+        _apply_links(flat, self.written, self.first, self.second, self.first_weight, self.second_weight)
+
+
+def _element_strides(strides) -> np.ndarray:
+    """Byte strides of a float64 array in elements; ValueError where one is not a whole element."""
+    strides = np.asarray(strides, dtype=np.int64)
+    if np.any(strides % 8):
+        raise ValueError(f"the PDF array must have whole-element strides, got {tuple(strides)}")
+    return strides // 8
 
 
 @njit(cache=True, parallel=True)
@@ -127,18 +135,19 @@ def flat_walls(index: np.ndarray, stencil: np.ndarray, inverse: np.ndarray, pdfs
     direction = index["dir"].astype(np.int64)
     if q is None:
         q = index["q"] if "q" in (index.dtype.names or ()) else np.full(len(index), 0.5)
+    if pdfs.dtype != np.float64:
+        raise ValueError(f"the PDF array must be float64, got {pdfs.dtype}")
+    element = _element_strides(pdfs.strides)
     first_weight, second_weight, behind = wall_weights(q)
-    element = np.array([s // 8 for s in pdfs.strides], dtype=np.int64)
-    if pdfs.dtype != np.float64 or np.any(np.array(pdfs.strides) % 8):
-        raise ValueError(f"the PDF array must be float64 with whole-element strides, got {pdfs.dtype} {pdfs.strides}")
 
     def offset(at, directions):
         return at @ element[:dim] + directions * element[dim]
 
     velocity = stencil[direction]
-    written = offset(cells + velocity, np.asarray(inverse, dtype=np.int64)[direction])
+    opposite = np.asarray(inverse, dtype=np.int64)[direction]
+    written = offset(cells + velocity, opposite)
     first = offset(cells, direction)
-    second = np.where(behind, offset(cells - velocity, direction), offset(cells, np.asarray(inverse)[direction]))
+    second = np.where(behind, offset(cells - velocity, direction), offset(cells, opposite))
     if np.unique(written).size != written.size or np.isin(np.concatenate([first, second]), written).any():
         raise ValueError("some wall link reads a PDF that another writes, or two write the same PDF: "
                          "the links are not independent")
@@ -162,21 +171,25 @@ class _FlatWallsHandling:
     def __getattr__(self, name):
         return getattr(self._handling, name)
 
-    def _apply(self, links, pdfs):
+    def _apply(self, links, flat):
         # the solver's thread count, not whatever numba's pool was last set to
         previous = numba.get_num_threads()
+        if previous == self._threads:
+            links.apply_flat(flat)
+            return
         numba.set_num_threads(self._threads)
         try:
-            links.apply(pdfs)
+            links.apply_flat(flat)
         finally:
             numba.set_num_threads(previous)
 
     def _calls(self):
+        # the arrays' checks and flat views once per time loop, not once per step
         handling = self._handling
         for block, walls in zip(handling._data_handling.iterate(), self._walls):
             pdfs = block[handling._field_name]
             for links in walls:
-                yield self._apply, {"links": links, "pdfs": pdfs}
+                yield self._apply, {"links": links, "flat": links.flat_view(pdfs)}
 
     def __call__(self, **_):
         for apply, arguments in self._calls():
