@@ -161,8 +161,8 @@ SPH_BED_STATED_ACCURACY = 0.05
 #: levels for the least-squares band, 12 to 32.  At 8 this lattice's porosity is 0.006 above the
 #: packing's (0.4371 against 0.4310, about 6 % in k at d ln k / d eps = 3 / eps + 2 / (1 - eps)), and
 #: the fit over 8-24 falls back to p = 2 with a band of 14.8 %; over 12-32 it fits p = 1.96 with 3.1 %.
-#: 3.25 d_p is a whole number of voxels at each level; 444 s summed on one thread each, 5.2 GB at 32
-#: (docs/2026-12-17-lbm.md, "The bed resolution study's 75 spheres").
+#: 3.25 d_p is a whole number of voxels at each level (cost and memory: docs/2026-12-17-lbm.md, "The bed
+#: resolution study's 75 spheres").
 BED_STUDY_LBM_RESOLUTIONS = (12.0, 16.0, 24.0, 32.0)
 #: The length of a long bed, in particle diameters: the longest of the bed-length study
 #: (benchmarks/bed_length.py), where porosity and k have stopped changing with the period to
@@ -214,8 +214,8 @@ def packing_ensemble() -> tuple[PackedBed, ...]:
 #: The largest D/dp whose long bed (long_beds) the ensemble repeats on PACKING_ENSEMBLE_SEEDS: up
 #: to 7.5 the slices' ensemble finds Reichelt 6-17 % low, and six long packings each moved that by
 #: 3.5-10 % (docs/2026-12-21-packing-scatter.md, "Long beds move the small ratios"); beyond, the
-#: slices agree with Reichelt within 3.2 % and a long bed is four times a slice's cells (15.1 at 12
-#: voxels per d_p: 456 s on one thread; docs/2026-12-17-lbm.md, "The LBM part of the paper tier with the walls in numba").
+#: slices agree with Reichelt within 3.2 % and a long bed is four times a slice's cells (its cost:
+#: docs/2026-12-21-packing-scatter.md, "The long beds' ensemble in the tier").
 LONG_PACKING_ENSEMBLE_MAX_RATIO = 7.5
 
 

@@ -45,8 +45,8 @@ def quick_tier() -> list[TierEntry]:
     return [
         # Convergence of the FEM drag in the seed's cell.
         TierEntry((SEED_SPHERE,), ("fem",), (8.0, 12.0, 16.0, 20.0)),
-        # SPH in the same cell, coarse (one point of the seed's Figure 3; 3D SPH at the
-        # seed's 32 across takes tens of minutes here, so its study is in the paper tier).
+        # SPH in the same cell, coarse (one point of the seed's Figure 3; its study, up to the
+        # seed's 32 across, is in the paper tier).
         TierEntry((SEED_SPHERE,), ("sph",), (12.0,)),
         # Taylor-Green to t = 2 (SPH, with shifting): stability.
         TierEntry((TaylorGreen(),), ("sph",), (25.0, 50.0)),
@@ -58,11 +58,11 @@ def quick_tier() -> list[TierEntry]:
         TierEntry((PlanePoiseuille(),), ("sph",), (8.0, 16.0, 32.0)),
         TierEntry((RectangularDuct(), Pipe()), ("fem",), (2.0, 3.0, 4.0)),
         # One coarse bed (D/dp = 5.2, 24 SPH particles across D, the beds' parameters): the
-        # bed pipeline end to end in about 20 s here (validation.adapters.sph_bed; k is still ~4 x
-        # the FEM's at this resolution, 1.25 x at 64 across: the pores are not resolved).
+        # bed pipeline end to end (validation.adapters.sph_bed); the pores are not resolved at
+        # this resolution (benchmarks/sph_bed.py).
         TierEntry((QUICK_BED, LINEARITY_BED), ("sph",), (QUICK_BED_RESOLUTION,)),
         # The lattice Boltzmann: the seed's cell at three resolutions, the steady plane
-        # channel (second order), and the quick bed's packing, coarse (about 30 s here).
+        # channel (second order), and the quick bed's packing, coarse.
         TierEntry((SEED_SPHERE,), ("lbm",), LBM_SPHERE_RESOLUTIONS),
         TierEntry((STEADY_CHANNEL,), ("lbm",), LBM_CHANNEL_RESOLUTIONS),
         TierEntry((QUICK_BED,), ("lbm",), (LBM_QUICK_BED_RESOLUTION,)),
@@ -96,11 +96,11 @@ def paper_tier() -> list[TierEntry]:
         # bed runs' velocity BED_SUPERFICIAL_VELOCITY; the bed claims read these.
         TierEntry(paper_beds(), ("sph",), (SEED_BED_RESOLUTION,)),
         # The second backend on the same packing (validation.beds.geometry.case_packing) at
-        # the seed's smallest D/dp: FEM at h = d_p / 3, / 4, / 5, about 1-2 minutes each here
-        # (k against mesh size and shrink: docs/2026-12-13-fem-bed.md).
+        # the seed's smallest D/dp: FEM at h = d_p / 3, / 4, / 5 (k against mesh size and
+        # shrink: docs/2026-12-13-fem-bed.md).
         TierEntry((QUICK_BED,), ("fem",), (3.0, 4.0, 5.0)),
-        # and on the packings of FEM_BED_SWEEP_RATIOS at 3 elements per d_p (on the study bed
-        # within 2.6 % of 6 per d_p): a second estimate of k beside the SPH at the seed's resolution.
+        # and on the packings of FEM_BED_SWEEP_RATIOS at 3 elements per d_p (validation.study.instances):
+        # a second estimate of k beside the SPH at the seed's resolution.
         TierEntry(tuple(b for b in paper_beds() if b.diameter_ratio in FEM_BED_SWEEP_RATIOS), ("fem",), (3.0,)),
         # The resolved SPH sweep: every seed bed at d_p >= 15.38 h and two coarser levels (ratio 1.5), one body
         # force each, for the observed order and GCI per bed (validation.study.instances.sph_bed_sweep_resolutions).
