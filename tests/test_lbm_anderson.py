@@ -66,11 +66,37 @@ def test_short_memory_still_removes_one_slow_mode():
     assert mixing.images == 30
 
 
+def test_a_single_precision_history_keeps_the_fixed_point_of_double():
+    # The slow mode of the test above, rotated so that every component carries it.  The
+    # history of images in single precision (what the LBM keeps, to save memory) rounds the
+    # corrections to ~6e-8 of themselves, but at the fixed point the correction is zero and
+    # the next iterate is the double image: the error goes on falling far below single
+    # precision's 6e-8, as with a double history (measured: 2.0e-13 and 9.5e-14 after 50
+    # images), where a fixed point carried in single precision would stop near 1e-7.
+    size = 50
+    rotation = np.linalg.qr(np.random.default_rng(1).normal(size=(size, size)))[0]
+    a = rotation @ np.diag(np.r_[0.9999, np.linspace(-0.3, 0.3, size - 1)]) @ rotation.T
+    c = np.ones(size)
+    exact = np.linalg.solve(np.eye(size) - a, c)
+    errors = {}
+    for dtype in (np.float64, np.float32):
+        mixing, x = AndersonMixing(size, memory=3, image_dtype=dtype), np.zeros(size)
+        for _ in range(50):
+            x = mixing.next(x, a @ x + c)
+        assert x.dtype == np.float64
+        errors[dtype] = np.linalg.norm(x - exact) / np.linalg.norm(exact)
+    assert errors[np.float32] < 1e-11 and errors[np.float64] < 1e-11
+    # and the history is half the size
+    assert AndersonMixing(size, 3, image_dtype=np.float32)._d_g.nbytes * 2 == AndersonMixing(size, 3)._d_g.nbytes
+
+
 def test_mixing_refuses_an_empty_state_or_memory():
     with pytest.raises(ValueError, match="memory"):
         AndersonMixing(10, memory=0)
     with pytest.raises(ValueError, match="size"):
         AndersonMixing(0, memory=3)
+    with pytest.raises(ValueError, match="image_dtype must be float32 or float64"):
+        AndersonMixing(10, memory=3, image_dtype=np.int32)
 
 
 def _example_bed(**options):

@@ -126,8 +126,8 @@ def test_memory_refusal_counts_the_anderson_history_once_the_fluid_is_known(lbm_
     from reference.lbm import anderson_bytes_per_fluid_cell
 
     # a 20^3 box, all fluid: the lattice (22^3 x 417 B = 4.44 MB) fits under 10 MB, the
-    # lattice and eight strides of history (8000 x 2296 B = 18.4 MB more) do not
-    assert anderson_bytes_per_fluid_cell(3, 8) == 2296
+    # lattice and eight strides of history (8000 x 1688 B = 13.5 MB more) do not
+    assert anderson_bytes_per_fluid_cell(3, 8) == 1688
     # the adapter estimates before lbmpy is imported, with the solver's numbers at the memory
     # a packed tube's mixing keeps
     from reference.lbm import bytes_per_cell
@@ -136,7 +136,7 @@ def test_memory_refusal_counts_the_anderson_history_once_the_fluid_is_known(lbm_
 
     assert adapter.ANDERSON_BYTES_PER_FLUID_CELL_3D == anderson_bytes_per_fluid_cell(3, PACKED_TUBE_ANDERSON_MEMORY)
     assert adapter.BYTES_PER_CELL_3D == bytes_per_cell(3)
-    with pytest.raises(ValueError, match=r"Anderson history of its 8000 fluid cells.*0\.02281 GB"):
+    with pytest.raises(ValueError, match=r"Anderson history of its 8000 fluid cells.*0\.01794 GB"):
         solve_lbm(Solids(), (0.0,) * 3, (1e-3,) * 3, 5e-5, wall="bounce-back", steady_solver="anderson",
                   max_memory_bytes=1e7)
 

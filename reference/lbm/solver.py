@@ -47,6 +47,12 @@ DEFAULT_WALL = "bouzidi"
 
 DEFAULT_MAX_MEMORY = 16e9
 
+#: The precision of the Anderson mixing's history of images, its largest array (memory x Q
+#: values per fluid cell): single, which leaves the fixed point where it is
+#: (reference.lbm.steady.AndersonMixing) and cuts the mixing's bytes per fluid cell by a third
+#: at sixteen strides (anderson_bytes_per_fluid_cell).  The PDFs, iterates and residuals stay double.
+ANDERSON_IMAGE_DTYPE = np.float32
+
 #: ways to the steady state (see :func:`solve_lbm`, ``steady_solver``)
 STEADY_SOLVERS = ("time-stepping", "anderson")
 
@@ -133,20 +139,20 @@ def bytes_per_cell(dim):
 def anderson_bytes_per_fluid_cell(dim, memory):
     """Estimated memory per fluid cell, bytes, of Anderson mixing with ``memory`` earlier strides.
 
-    Its history holds ``memory`` differences of the images (Q values per fluid cell) and
-    of the residuals (the dim + 1 hydrodynamic moments); beside them live the iterate, its
-    image, the kept image, the next iterate and the gathered PDFs (5 Q values), and the
-    residual and the kept one (2 (dim + 1)).  (:class:`reference.lbm.steady.AndersonMixing`,
-    :func:`_anderson_steady`.)  The D/d_p = 15.1 bed at 32 voxels per d_p (16.3 M cells,
-    4.56 M of them fluid) peaked at 17.56 GB (maximum resident set size), where
-    :func:`memory_estimate` gives 17.54 GB, 7.06 GB of it the lattice: the history is
-    not small beside the lattice.
+    Its history holds ``memory`` differences of the images (Q values per fluid cell, single
+    precision: :data:`ANDERSON_IMAGE_DTYPE`) and of the residuals (the dim + 1 hydrodynamic
+    moments, double); beside them live the iterate, its image, the kept image, the next
+    iterate and the gathered PDFs (5 Q values), and the residual and the kept one
+    (2 (dim + 1)), all double.  (:class:`reference.lbm.steady.AndersonMixing`,
+    :func:`_anderson_steady`; the estimate against the measured peak: docs/2026-12-17-lbm.md,
+    "Sixteen strides of history", and "The mixing's image history in single precision".)
 
     >>> anderson_bytes_per_fluid_cell(3, 8), anderson_bytes_per_fluid_cell(2, 8)
-    (2296, 1176)
+    (1688, 888)
     """
     q = _velocities(dim)
-    return 8 * (q * (memory + 5) + (dim + 1) * (memory + 2))
+    image = np.dtype(ANDERSON_IMAGE_DTYPE).itemsize
+    return image * q * memory + 8 * (5 * q + (dim + 1) * (memory + 2))
 
 
 def memory_estimate(shape, fluid_cells=0, anderson_memory=0):
@@ -158,7 +164,7 @@ def memory_estimate(shape, fluid_cells=0, anderson_memory=0):
     >>> round(memory_estimate((100, 100, 60)) / 1e9, 3)
     0.269
     >>> round(memory_estimate((100, 100, 60), fluid_cells=200_000, anderson_memory=8) / 1e9, 3)
-    0.728
+    0.607
     """
     ghosted = np.prod([n + 2 for n in shape], dtype=float)
     history = fluid_cells * anderson_bytes_per_fluid_cell(len(shape), anderson_memory) if anderson_memory else 0.0
@@ -560,7 +566,7 @@ def _anderson_steady(step, dh, fluid, stencil, flow_axis, force_lu, tolerance, m
     shift = None if weights is None else np.asarray(weights, dtype=float)[:, None] / n_fluid
     # the hydrodynamic moments (density, momentum) of the residual, which the mixing minimises
     moments = np.column_stack([np.ones(len(stencil)), stencil])
-    mixing = AndersonMixing(x.size, memory, residual_size=n_fluid * moments.shape[1])
+    mixing = AndersonMixing(x.size, memory, residual_size=n_fluid * moments.shape[1], image_dtype=ANDERSON_IMAGE_DTYPE)
     history = _History()
     bar = _progress_bar(progress, shape)
     steps, loop_time, first = 0, 0.0, None

@@ -42,6 +42,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit, prange
 
 __all__ = ["SteadyStateMonitor", "SteadyDecision", "AndersonMixing"]
 
@@ -177,7 +178,11 @@ class AndersonMixing:
     the mixing minimises (default ``size``: g - x itself; the LBM passes the density and
     momentum of g - x per cell, what the flow rate depends on: 4 numbers of the 19 PDFs);
     the history is ``memory`` rows of each, written in turn into preallocated arrays
-    (the mixing does not depend on their order).
+    (the mixing does not depend on their order).  ``image_dtype`` is that of the history of
+    images (the residuals' is double): single precision halves the largest array, and the
+    fixed point does not move with it, since at x = G(x) the residual, hence gamma, is zero
+    and the next iterate is G(x) itself, in double; the rounding of the history only
+    perturbs the iterates on the way, by about 6e-8 of a correction.
     Written here rather than taken from ``scipy.optimize.anderson``: that solver decides
     convergence on the residual itself and runs its own line search, i.e. extra images,
     each a stretch of lattice steps; here the caller decides when to stop. The SPH has
@@ -196,12 +201,15 @@ class AndersonMixing:
     (True, 4)
     """
 
-    def __init__(self, size: int, memory: int, residual_size: int | None = None):
+    def __init__(self, size: int, memory: int, residual_size: int | None = None, image_dtype=np.float64):
         if int(size) < 1 or int(memory) < 1:
             raise ValueError(f"size and memory must be >= 1, got {size} and {memory}")
+        image_dtype = np.dtype(image_dtype)
+        if image_dtype not in (np.dtype(np.float32), np.dtype(np.float64)):
+            raise ValueError(f"image_dtype must be float32 or float64, got {image_dtype}")
         self.memory = int(memory)
         self._d_f = np.empty((self.memory, int(size if residual_size is None else residual_size)))
-        self._d_g = np.empty((self.memory, int(size)))
+        self._d_g = np.empty((self.memory, int(size)), dtype=image_dtype)
         self._f = None
         self._g = None
         self._kept = 0
@@ -229,4 +237,20 @@ class AndersonMixing:
         # directions that lost their information (near-parallel rows)
         gram = d_f @ d_f.T
         gamma = np.linalg.pinv(gram, rcond=1e-12, hermitian=True) @ (d_f @ f)
-        return self._g - gamma @ self._d_g[:self._kept]
+        if self._d_g.dtype == np.float64:
+            return self._g - gamma @ self._d_g[:self._kept]
+        # numpy would first cast the whole single-precision history to double (a temporary
+        # as large as the saving); the loop sums each element's combination in double instead
+        mixed = self._g.copy()
+        _subtract_combination(mixed, gamma, self._d_g[:self._kept])
+        return mixed
+
+
+@njit(cache=True, parallel=True)
+def _subtract_combination(out, gamma, rows):
+    """out -= gamma @ rows, summed in double per element, rows of any float type."""
+    for i in prange(out.size):
+        total = 0.0
+        for j in range(gamma.size):
+            total += gamma[j] * rows[j, i]
+        out[i] -= total

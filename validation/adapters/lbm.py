@@ -56,7 +56,7 @@ BYTES_PER_CELL_3D = 417.0
 #: Bytes per fluid cell of the Anderson mixing that steadies a packed bed, sixteen strides of
 #: history (reference.lbm.solver.anderson_bytes_per_fluid_cell(3, 16), the memory
 #: reference.lbm.cases.PACKED_TUBE_ANDERSON_MEMORY), used before lbmpy is imported.
-ANDERSON_BYTES_PER_FLUID_CELL_3D = 3768.0
+ANDERSON_BYTES_PER_FLUID_CELL_3D = 2552.0
 
 
 def _lbm():

@@ -249,12 +249,13 @@ RUNNERS: dict[type, Runner] = {
         run_packed_bed,
         Resolution("d_p_over_h", lambda case: 1.0 / (case.diameter_ratio * _h_over_spacing(case)),
                    15.38, "5 % of the FEM permeability on the same packing, whose 1 % shrunk spheres raise "
-                   "it ~11 %; 16-35 % above the LBM's (spheres whole) at D/dp 5.2-15.1, inside the sweep's own "
-                   "fine-grid GCI of 24-40 %",
+                   "it ~11 %; against the LBM on whole spheres more than 5 % high (claims sph-bed-k-vs-lbm, "
+                   "sph-beds-resolved-k-vs-lbm say by how much)",
                    "the bed resolution study (validation.study.instances.BED_STUDY, claim sph-bed-k-vs-fem): "
                    "within 5 % of the FEM from 80 across D at D/dp = 5.2, d_p = 15.4 h "
-                   "(docs/2026-12-13-sph-bed-runs.md, 'Resolution'); against the LBM: claim "
-                   "sph-beds-resolved-k-vs-lbm (docs/2026-12-17-sph-bed-sweep.md)"),
+                   "(docs/2026-12-13-sph-bed-runs.md, 'Resolution'); against the LBM: claims "
+                   "sph-bed-k-vs-lbm (the same packing, docs/2026-12-17-lbm.md, 'The bed resolution study's 75 "
+                   "spheres') and sph-beds-resolved-k-vs-lbm (docs/2026-12-17-sph-bed-sweep.md)"),
         seed_resolution=SEED_RESOLUTION),
 }
 
