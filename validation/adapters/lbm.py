@@ -328,14 +328,14 @@ def estimate_memory_bytes(case: Case, resolution: float) -> float:
     whose history adds ANDERSON_BYTES_PER_FLUID_CELL_3D per fluid cell: pi/4 of the box is
     the tube, and Foumeny's mean porosity (seed eq 7) of it fluid, which lies above the
     packings' (0.39 against 0.359 at D/dp = 15.1: docs/2026-12-17-lbm.md), so the estimate
-    errs high.  At D/dp = 15.1 and 32 voxels per d_p it gives 26.8 GB (19.1 GB with eight
-    strides of history, where the run peaked at 17.6 GB), at 24 11.4 GB.
+    errs high (the estimates against the measured peaks: docs/2026-12-17-lbm.md, "The mixing's
+    image history in single precision").  At D/dp = 15.1 and 32 voxels per d_p:
 
     >>> round(estimate_memory_bytes(SphereArray(), 16) / 2**20)  # 32^3 cells
     13
     >>> from validation.study.instances import paper_beds
     >>> round(estimate_memory_bytes(paper_beds()[-1], 32) / 1e9, 1)
-    26.8
+    20.4
     """
     cells = _cells(case, resolution)
     if isinstance(case, PackedBed):
