@@ -111,10 +111,10 @@ def _example_bed(**options):
 def test_anderson_gives_the_time_stepped_bed_permeability_in_fewer_steps(lbm_available):
     # The example bed (D/dp = 5.2), 8 voxels per d_p, half-way walls. Bound on k: each
     # run stops within its tolerance (1e-6) of its own limit, so twice that, rounded up
-    # to 5e-6 as in test_reference_lbm's relaxation-rate test; measured 9.5e-8. Steps:
-    # measured 525 against 1102; three quarters are allowed. The period-2 mode of half-way walls
+    # to 5e-6 as in test_reference_lbm's relaxation-rate test; measured 8.2e-8. Steps:
+    # measured 378 against 1102 (2026-12-24); three quarters are allowed. The period-2 mode of half-way walls
     # (eigenvalue -1 of a step, an odd stride sees it as -1) is removed by the mixing:
-    # measured 2.6e-8 against 1.9e-3 left after time stepping.
+    # measured 7.0e-8 against 1.9e-3 left after time stepping.
     stepped = _example_bed(steady_solver="time-stepping")
     mixed = _example_bed(steady_solver="anderson")
     assert (stepped.steady_solver, mixed.steady_solver) == ("time-stepping", "anderson")
@@ -130,11 +130,11 @@ def test_anderson_with_bouzidi_walls_gives_the_time_stepped_permeability(lbm_ava
     # a mode a step leaves alone; the mixing projects each image back to the first mass
     # (reference.lbm.solver._anderson_steady). Without the projection the mixing ran along
     # that mode (the mass of a sphere in a tube changed by -7.6e5 times itself). Bound on k
-    # as in the half-way test above, 5e-6; measured 1.2e-7 (on the seed case packings at
+    # as in the half-way test above, 5e-6; measured 1.5e-7 (on the seed case packings at
     # 8-24 voxels per d_p at most 2e-6: docs/2026-12-17-lbm.md, "Anderson mixing for Bouzidi
-    # walls"). Steps: measured 567 against 2668; half are allowed. The drift reported is the
+    # walls"). Steps: measured 462 against 2668 (2026-12-24); half are allowed. The drift reported is the
     # mass the walls changed, summed over the strides: per step it is the steady flow's leak,
-    # which time stepping shows too (measured 7.34e-7 against 7.04e-7 per step; -5.4e-7
+    # which time stepping shows too (measured 7.42e-7 against 7.04e-7 per step; -5.4e-7
     # against -5.3e-7 on the 6.6 case packing); a projection of the wrong sign or size
     # would change it. 20 % allows the time-stepped run's start-up, whose leak differs.
     options = dict(wall="bouzidi", omega_even=1.0, max_mass_drift=1e-2)

@@ -327,9 +327,11 @@ def estimate_memory_bytes(case: Case, resolution: float) -> float:
     A packed bed is steadied by Anderson mixing (reference.lbm.cases.PACKED_TUBE_STEADY_SOLVER),
     whose history adds ANDERSON_BYTES_PER_FLUID_CELL_3D per fluid cell: pi/4 of the box is
     the tube, and Foumeny's mean porosity (seed eq 7) of it fluid, which lies above the
-    packings' (0.39 against 0.359 at D/dp = 15.1: docs/2026-12-17-lbm.md), so the estimate
-    errs high (the estimates against the measured peaks: docs/2026-12-17-lbm.md, "The mixing's
-    image history in single precision").  At D/dp = 15.1 and 32 voxels per d_p:
+    packings' (0.39 against 0.359 at D/dp = 15.1: docs/2026-12-17-lbm.md), so the fluid is
+    overestimated; not counted are the interpreter, lbmpy and its generated code, a few
+    hundred MB that matter on small beds only (the estimates against the measured peaks:
+    docs/2026-12-17-lbm.md, "The mixing's image history in single precision").  At D/dp =
+    15.1 and 32 voxels per d_p:
 
     >>> round(estimate_memory_bytes(SphereArray(), 16) / 2**20)  # 32^3 cells
     13
