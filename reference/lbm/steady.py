@@ -237,10 +237,9 @@ class AndersonMixing:
         # directions that lost their information (near-parallel rows)
         gram = d_f @ d_f.T
         gamma = np.linalg.pinv(gram, rcond=1e-12, hermitian=True) @ (d_f @ f)
-        if self._d_g.dtype == np.float64:
-            return self._g - gamma @ self._d_g[:self._kept]
-        # numpy would first cast the whole single-precision history to double (a temporary
-        # as large as the saving); the loop sums each element's combination in double instead
+        # not self._g - gamma @ history: with a single-precision history numpy would first cast
+        # all of it to double, a temporary as large as the saving; the loop sums each element's
+        # combination in double, for either precision
         mixed = self._g.copy()
         _subtract_combination(mixed, gamma, self._d_g[:self._kept])
         return mixed
