@@ -1,4 +1,30 @@
-"""The campaign tiers of the study: ``quick`` (CI and the default report) and ``paper`` (hours)."""
+"""The campaign tiers of the study: which runs each tier makes, and nothing else.
+
+A tier is a list of :class:`validation.campaign.TierEntry` (cases x backends x resolutions);
+:func:`tier_specs` expands it into the :class:`validation.campaign.RunSpec` that
+:func:`validation.campaign.run_campaign` runs, in the order of the entries, without
+duplicates.  The cases and their resolutions are defined once, in
+:mod:`validation.study.instances`; this module only chooses among them.
+
+``quick``
+    CI, the default test run and the default report: every backend on cheap cases, each
+    run seconds to tens of seconds on 2 cores; for the LBM one coarse bed, one sphere array
+    and the steady channel.
+``paper``
+    The quick tier plus the seed's resolutions and sweeps, the reference-table studies and
+    the packed beds on all three backends (hours on 2 cores).
+
+The measured cost of each tier is in the README's tier table and the dated notes in
+``docs/``, not here.  An unknown name is refused with the known ones:
+
+>>> specs = tier_specs("quick")
+>>> len(specs) == len(set(specs)) and {s.backend for s in specs} >= {"sph", "fem", "lbm"}
+True
+>>> tier_specs("nightly")
+Traceback (most recent call last):
+...
+ValueError: unknown tier 'nightly'; known tiers: quick, paper
+"""
 
 from __future__ import annotations
 
