@@ -8,7 +8,7 @@ validation.study.instances.paper_bed, packing_seed replaced), prints the packing
 its axis clearance (validation.beds.packing.Packing.axis_clearance, in d_p; negative where a
 sphere crosses the axis), and the ``lbm`` backend's k at each of ``--voxels`` per d_p: k over
 Ergun and Reichelt at the packing's porosity, the share of the flow within 0.5 d_p of the axis
-(reports.figures.axial_core_flow_fraction) and the steps.  With ``--levels`` it runs those
+(reports.bed_tables.axial_core_flow_fraction) and the steps.  With ``--levels`` it runs those
 levels instead and prints Eca & Hoekstra's least squares over them
 (validation.convergence.least_squares_uncertainty) per packing.  Then, over the packings at the
 finest level: the mean and sample standard deviation of k / k_Reichelt, and its correlation
@@ -26,7 +26,7 @@ import time
 
 import numpy as np
 
-from reports.figures import axial_core_flow_fraction
+from reports.bed_tables import axial_core_flow_fraction
 from validation.backends import get_backend
 from validation.beds.geometry import case_packing
 from validation.convergence import least_squares_uncertainty

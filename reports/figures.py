@@ -2,7 +2,9 @@
 
 Each function takes the table and returns a :class:`matplotlib.figure.Figure`, or
 ``None`` with nothing to draw; a figure never needs a backend to be installed, it
-draws what the table holds.
+draws what the table holds.  The packed beds' figures are in :mod:`reports.bed_figures`,
+their tables in :mod:`reports.bed_tables`; the helpers here (which runs succeeded, which
+are resolved, each backend's marker) are shared by the three.
 """
 
 from __future__ import annotations
@@ -20,37 +22,26 @@ from matplotlib.figure import Figure  # noqa: E402
 
 from validation.cases import CASES  # noqa: E402
 from validation.claims import observed_order  # noqa: E402
-from validation.convergence import richardson_extrapolate  # noqa: E402
 from validation.references import reference_values  # noqa: E402
 from validation.study.instances import SEED_SPHERE  # noqa: E402
 
 __all__ = [
+    "BACKEND_COLOURS",
+    "BACKEND_MARKERS",
     "REFERENCE_KEYS",
+    "case_of_row",
     "channel_profile_figure",
     "convergence_figures",
-    "case_of_row",
     "convergence_series",
     "drag_coefficient_figure",
+    "figure_is_empty",
+    "ok_runs",
+    "plot_points",
+    "resolution_status",
+    "resolved_mask",
     "row_label",
     "run_time_figure",
     "series_title",
-    "bed_correlation_table",
-    "bed_darcy_figure",
-    "bed_permeability_figure",
-    "bed_profile_figure",
-    "bed_correlation_ranking",
-    "bed_correlations_against_lbm",
-    "bed_packing_scatter",
-    "packing_ensembles",
-    "packing_scatter_numbers",
-    "lbm_bed_convergence",
-    "axial_core_flow_fraction",
-    "bed_sweep_convergence",
-    "bed_resolution_figure",
-    "bed_backends_on_shared_packings",
-    "bed_study_convergence",
-    "bed_study_lbm",
-    "bed_study_runs",
 ]
 
 # Quantity of interest -> key of its reference in validation.references.reference_values.
@@ -62,11 +53,14 @@ REFERENCE_KEYS = {
     "decay_rate": "decay_rate",
 }
 
-_MARKERS = {"fem": "s", "sph": "o", "lbm": "D"}
-_COLOURS = {"fem": "C0", "sph": "C1", "lbm": "C2"}
+
+#: Marker and colour of each backend, the same in every figure.
+BACKEND_MARKERS = {"fem": "s", "sph": "o", "lbm": "D"}
+BACKEND_COLOURS = {"fem": "C0", "sph": "C1", "lbm": "C2"}
 
 
-def _ok(table: pd.DataFrame) -> pd.DataFrame:
+def ok_runs(table: pd.DataFrame) -> pd.DataFrame:
+    """The rows of ``table`` whose run ended ``ok`` (none if it has no ``status`` column)."""
     if table.empty or "status" not in table:
         return table.iloc[0:0]
     return table[table["status"] == "ok"]
@@ -93,7 +87,7 @@ def resolution_status(row: pd.Series) -> str:
     return "not studied"
 
 
-def _points(plot: Any, x: Any, y: Any, marker: str, resolved: np.ndarray, label: str, **style: Any) -> None:
+def plot_points(plot: Any, x: Any, y: Any, marker: str, resolved: np.ndarray, label: str, **style: Any) -> None:
     """Points drawn filled where resolved and open where not, one legend entry for each kind present."""
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     for keep, kind, face in ((resolved, "resolved", None), (~resolved, "not resolved", "none")):
@@ -140,7 +134,7 @@ def convergence_series(table: pd.DataFrame) -> list[dict[str, Any]]:
     Each item: ``case`` (the case object), ``backend``, ``quantity``, ``resolution``,
     ``value`` (arrays), ``reference`` (float) and ``order`` (fitted, or None).
     """
-    ok = _ok(table)
+    ok = ok_runs(table)
     series = []
     if ok.empty:
         return series
@@ -176,7 +170,7 @@ def convergence_figures(table: pd.DataFrame) -> list[tuple[str, Figure]]:
         fig = Figure(figsize=(5.5, 4.0), layout="constrained")
         ax = fig.add_subplot()
         ax.loglog(item["resolution"], error, "-", color="0.6", lw=0.8)
-        _points(ax.loglog, item["resolution"], error, _MARKERS.get(item["backend"], "^"), item["resolved"],
+        plot_points(ax.loglog, item["resolution"], error, BACKEND_MARKERS.get(item["backend"], "^"), item["resolved"],
                 item["backend"], color="C0", ms=7)
         if item["order"] is not None and np.all(error > 0):
             n = item["resolution"]
@@ -213,7 +207,7 @@ def drag_coefficient_figure(table: pd.DataFrame, re_range: tuple[float, float] =
     if K_periodic is not None:
         ax.loglog(re, [drag_coefficient_from_K(K_periodic, r) for r in re], "b--",
                   label=f"periodic array, Stokes: 24 K/Re, K = {K_periodic:.4f}")
-    ok = _ok(table)
+    ok = ok_runs(table)
     if not ok.empty and "K" in ok:
         rows = ok[(ok["case"] == "sphere-array")
                   & np.isclose(ok["param_solid_fraction"].astype(float), seed.solid_fraction)
@@ -221,8 +215,8 @@ def drag_coefficient_figure(table: pd.DataFrame, re_range: tuple[float, float] =
         for backend, group in rows.groupby("backend"):
             finest = group.sort_values("resolution").groupby("param_re").tail(1)
             cd = [drag_coefficient_from_K(k, r) for k, r in zip(finest["K"], finest["param_re"])]
-            _points(ax.loglog, finest["param_re"], cd, _MARKERS.get(backend, "^"), resolved_mask(finest),
-                    f"{backend} (this suite)", ms=7, color=_COLOURS.get(backend, "C3"))
+            plot_points(ax.loglog, finest["param_re"], cd, BACKEND_MARKERS.get(backend, "^"), resolved_mask(finest),
+                    f"{backend} (this suite)", ms=7, color=BACKEND_COLOURS.get(backend, "C3"))
             if backend == "fem" and len(finest) == 1:
                 # The FEM solves Stokes flow: K does not depend on Re, so one run gives the whole line.
                 K = float(finest["K"].iloc[0])
@@ -245,7 +239,7 @@ def channel_profile_figure(table: pd.DataFrame) -> Figure | None:
     lists a backend returns and ``validation.references.reference_profile`` for the
     analytic curve; None if no run has a profile.
     """
-    ok = _ok(table)
+    ok = ok_runs(table)
     if ok.empty or "profile_velocity" not in ok:
         return None
     rows = ok[ok["profile_velocity"].notna() & ok["case"].isin(["plane-poiseuille", "duct", "pipe"])]
@@ -264,7 +258,7 @@ def channel_profile_figure(table: pd.DataFrame) -> Figure | None:
         for backend, group in case_rows.groupby("backend"):
             finest = group.sort_values("resolution").iloc[-1]
             ax.plot(np.asarray(finest["profile_position"]) * 1e6, finest["profile_velocity"],
-                    _MARKERS.get(backend, "^"), ms=3,
+                    BACKEND_MARKERS.get(backend, "^"), ms=3,
                     label=f"{backend}, resolution {finest['resolution']:g} ({resolution_status(finest)})")
         try:
             from validation.references import reference_profile
@@ -294,7 +288,7 @@ def run_time_figure(table: pd.DataFrame) -> Figure | None:
     A line may join several cases of one name (the cylinder arrays of a sweep): its label
     is then the case name with the number of cases, else the case's label.
     """
-    ok = _ok(table)
+    ok = ok_runs(table)
     if ok.empty or "wall_time_s" not in ok:
         return None
     fig = Figure(figsize=(10.0, 4.5), layout="constrained")
@@ -304,7 +298,7 @@ def run_time_figure(table: pd.DataFrame) -> Figure | None:
         cases = labels[group.index].unique()
         name = cases[0] if len(cases) == 1 else f"{case}, {len(cases)} cases"
         group = group.groupby("resolution", as_index=False)["wall_time_s"].max()
-        ax.loglog(group["resolution"], group["wall_time_s"], _MARKERS.get(backend, "^") + "-",
+        ax.loglog(group["resolution"], group["wall_time_s"], BACKEND_MARKERS.get(backend, "^") + "-",
                   label=f"{name}, {backend}")
     ax.set_xlabel("resolution")
     ax.set_ylabel("wall time per run [s]")
@@ -317,762 +311,3 @@ def run_time_figure(table: pd.DataFrame) -> Figure | None:
 def figure_is_empty(fig: Figure | None) -> bool:
     """True when there is no figure or it holds no drawn data."""
     return fig is None or not any(ax.lines or ax.collections for ax in fig.axes)
-
-
-# --- Micro-packed beds (seed Figs 5-8) -------------------------------------------------
-
-#: The seed's average and median relative differences |k_corr - k_SPH| / k_SPH [%] (its
-#: Figure 7 discussion): Reichelt 50 / 26, Foumeny 87 / 91; "the remaining models ... 160 %
-#: to 344 % median differences" (no per-model numbers given).
-SEED_CORRELATION_DIFFERENCES = {
-    "Reichelt": ("50", "26"),
-    "Foumeny": ("87", "91"),
-}
-#: The seed's range of the remaining models' median differences [%].
-SEED_OTHERS_MEDIAN = "160-344"
-_SEED_OTHERS = ("-", f"{SEED_OTHERS_MEDIAN} (range of the others)")
-
-
-def _bed_runs(table: pd.DataFrame) -> pd.DataFrame:
-    """Successful packed-bed runs with a permeability, the finest resolution per D/dp and velocity."""
-    ok = _ok(table)
-    if ok.empty or "permeability" not in ok or "param_diameter_ratio" not in ok:
-        return ok.iloc[0:0]
-    rows = ok[(ok["case"] == "packed-bed") & ok["permeability"].notna()]
-    if rows.empty:
-        return rows
-    rows = rows.sort_values("resolution")
-    # the length is part of the packing (validation.study.instances.BED_STUDY): another bed
-    keys = ["backend", "param_diameter_ratio", "param_superficial_velocity", "param_packing_seed",
-            "param_length_in_particle_diameters"]
-    keys = [k for k in keys if k in rows]
-    return rows.groupby(keys, dropna=False).tail(1).sort_values("param_diameter_ratio")
-
-
-def _correlation_columns(rows: pd.DataFrame) -> dict[str, str]:
-    """Wall correlation name -> its column in the bed records (those present)."""
-    from validation.beds.correlations import WALL_CORRELATIONS, correlation_column
-
-    return {name: correlation_column(name) for name in WALL_CORRELATIONS if correlation_column(name) in rows}
-
-
-def bed_permeability_figure(table: pd.DataFrame) -> Figure | None:
-    """The seed's Figures 6 and 7 redone: permeability against D/dp.
-
-    SPH and FEM (finest run per D/dp and backend), Ergun at each packing's porosity (seed eq 2) and every wall
-    correlation of ``validation.beds.correlations.WALL_CORRELATIONS`` at the same porosity;
-    right panel: porosity of the packings against D/dp (the inset of Fig. 6). None
-    without bed runs.
-    """
-    rows = _bed_runs(table)
-    if rows.empty:
-        return None
-    ratio = rows["param_diameter_ratio"].to_numpy(float)
-    fig = Figure(figsize=(10.0, 4.5), layout="constrained")
-    ax, ax_eps = fig.subplots(1, 2, width_ratios=(2.2, 1.0))
-    lengths = rows["param_length_in_particle_diameters"] if "param_length_in_particle_diameters" in rows \
-        else pd.Series(np.nan, index=rows.index)
-    several = lengths.nunique(dropna=False) > 1
-    for (backend, length), group in rows.groupby([rows["backend"], lengths], dropna=False):
-        label = f"{backend}, beds {length:g} d_p long" if several else f"{backend} (this suite)"
-        _points(ax.semilogy, group["param_diameter_ratio"], group["permeability"], _MARKERS.get(backend, "^"),
-                resolved_mask(group), label, ms=8, mew=1.5, color=_COLOURS.get(backend, "C3"))
-    if "ergun_permeability" in rows:
-        ax.semilogy(ratio, rows["ergun_permeability"], "ks--", mfc="none", label="Ergun (seed eq 2)")
-    for number, (name, column) in enumerate(_correlation_columns(rows).items()):
-        ax.semilogy(ratio, rows[column].astype(float), ".:", color=f"C{number + 2}", lw=0.8, label=name)
-    ax.set_xlabel("D / d_p")
-    ax.set_ylabel("permeability k [m^2]")
-    ax.set_title("Permeability against D/dp (seed Figs 6-7)", fontsize=10)
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7)
-    ax_eps.plot(ratio, rows["porosity"], "ko-", mfc="none", label="packing")
-    if "sph_porosity" in rows:
-        ax_eps.plot(ratio, rows["sph_porosity"], "o", color="C1", label="SPH particles, sum(m/rho)/V")
-    try:
-        from validation.beds.porosity import mean_porosity_foumeny
-
-        grid = np.linspace(min(ratio.min(), 5.0), max(ratio.max(), 16.0), 100)
-        ax_eps.plot(grid, [mean_porosity_foumeny(r) for r in grid], "k-", lw=0.8, label="Foumeny (seed eq 7)")
-    except ImportError:
-        pass
-    ax_eps.set_xlabel("D / d_p")
-    ax_eps.set_ylabel("mean porosity")
-    ax_eps.set_title("Porosity (Fig. 6 inset)", fontsize=10)
-    ax_eps.grid(True, alpha=0.3)
-    ax_eps.legend(fontsize=7)
-    return fig
-
-
-def bed_darcy_figure(table: pd.DataFrame) -> Figure | None:
-    """The seed's Figure 5 redone: dP/L against U of each SPH body-force run, and mu U / k through 0."""
-    rows = _bed_runs(table)
-    if rows.empty or "darcy_velocity" not in rows:
-        return None
-    # only runs with a Darcy fit (the FEM bed is one linear Stokes solve: no velocity series)
-    rows = rows[rows["darcy_velocity"].map(lambda v: isinstance(v, (list, tuple, np.ndarray)) and len(v) > 0)]
-    if rows.empty:
-        return None
-    fig = Figure(figsize=(6.0, 4.5), layout="constrained")
-    ax = fig.add_subplot()
-    for number, (_, row) in enumerate(rows.iterrows()):
-        u = np.asarray(row["darcy_velocity"], dtype=float)
-        g = np.asarray(row["darcy_pressure_gradient"], dtype=float)
-        color = f"C{number % 10}"
-        # R^2 only where there is a fit of two or more forces; a one-force bed is one point and its line
-        fit = f", R^2 = {row['darcy_r2']:.4f}" if u.size > 1 and pd.notna(row.get("darcy_r2")) else ", one force"
-        ax.plot(u * 1e3, g * 1e-3, "o", color=color,
-                label=f"{row_label(row)}:\n{row['backend']}, n = {row['resolution']:g} ({resolution_status(row)}){fit}")
-        line = np.array([0.0, u.max()])
-        slope = float(row["param_viscosity"]) / float(row["permeability"])  # mu / k: Darcy through the origin
-        ax.plot(line * 1e3, slope * line * 1e-3, "--", color=color, lw=0.8)
-    ax.set_xlabel("superficial velocity U [mm/s]")
-    ax.set_ylabel("dP/L [kPa/m]")
-    ax.set_title("Pressure gradient against U, fits through the origin (seed Fig. 5)", fontsize=10)
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7, loc="upper left")  # the lines rise to the right: the upper left is empty
-    return fig
-
-
-def bed_profile_figure(table: pd.DataFrame) -> Figure | None:
-    """The seed's Figure 8 redone: porosity and u/U against distance from the wall.
-
-    For the bed with the largest D/dp in the table (the seed shows 15.1; of the seed's slice
-    length where the table has it): porosity of the packing (exact annulus volumes), and per
-    backend that ran it (the finest run of each) its fluid fraction (SPH particles, LBM
-    voxels) and the local superficial axial velocity over the mean (annuli one SPH spacing or
-    one voxel wide).
-    """
-    rows = _bed_runs(table)
-    if rows.empty or "profile_porosity" not in rows:
-        return None
-    rows = rows[rows["profile_porosity"].map(lambda value: isinstance(value, (list, np.ndarray)))]
-    if rows.empty:
-        return None
-    if "param_length_in_particle_diameters" in rows:
-        # the seed's slices where the campaign has them (long beds are other packings)
-        from validation.cases import PackedBed
-
-        seed_length = rows["param_length_in_particle_diameters"] == PackedBed().length_in_particle_diameters
-        rows = rows[seed_length] if seed_length.any() else rows
-    largest = rows["param_diameter_ratio"].max()
-    rows = rows[rows["param_diameter_ratio"] == largest]
-    fig = Figure(figsize=(6.5, 4.5), layout="constrained")
-    ax = fig.add_subplot()
-    first = rows.iloc[0]
-    ax.plot(first["profile_porosity_wall_distance_dp"], first["profile_porosity"], "k.-", ms=4,
-            label="porosity (packing)")
-    ax2 = ax.twinx()
-    fractions = {"sph": ("profile_sph_porosity", "fluid fraction of the SPH particles"),
-                 "lbm": ("profile_voxel_porosity", "fluid fraction of the LBM voxels")}
-    for _, row in rows.iterrows():
-        backend = row["backend"]
-        colour = _COLOURS.get(backend, "C3")
-        column, label = fractions.get(backend, (None, None))
-        if column is not None and isinstance(row.get(column), (list, np.ndarray)):
-            ax.plot(row["profile_velocity_wall_distance_dp"], row[column], "o", color=colour, mfc="none", ms=3,
-                    label=label)
-        ax2.plot(row["profile_velocity_wall_distance_dp"], row["profile_velocity_ratio"], "-",
-                 marker=_MARKERS.get(backend, "^"), color=colour, ms=3,
-                 label=f"u/U, local superficial axial velocity ({backend}, n = {row['resolution']:g}, "
-                       f"{resolution_status(row)})")
-    ax.set_xlabel("distance from the wall / d_p")
-    ax.set_ylabel("porosity")
-    ax.set_ylim(0.0, 1.05)
-    ax.grid(True, alpha=0.3)
-    ax2.set_ylabel("u / U")
-    handles = ax.get_legend_handles_labels()
-    handles2 = ax2.get_legend_handles_labels()
-    ax.legend(handles[0] + handles2[0], handles[1] + handles2[1], fontsize=7, loc="upper right")
-    ax.set_title(f"{row_label(first)}: porosity and velocity against wall distance (seed Fig. 8)", fontsize=9)
-    return fig
-
-
-def _named_median(row) -> str:
-    return f"{row['correlation']} ({row['median difference [%]']:g} %)"
-
-
-def bed_correlation_ranking(differences: pd.DataFrame) -> pd.DataFrame | None:
-    """Which correlations hold for the beds, per backend: the two closest by median difference.
-
-    ``differences`` is :func:`bed_correlation_table`'s table.  One row per backend: the
-    beds and how many of them are resolved, the closest and the second closest correlation
-    with their median |k_corr - k| / k [%], Ergun's, and whether the closest is the seed's
-    (Reichelt, median 26 %, the smallest of the seed's statistics).  None for an empty table.
-
-    >>> table = pd.DataFrame({"against": ["lbm"] * 3, "correlation": ["Ergun", "Reichelt", "Cheng"],
-    ...                       "beds": [8] * 3, "resolved beds": [8] * 3,
-    ...                       "median difference [%]": [22.0, 6.5, 9.0]})
-    >>> row = bed_correlation_ranking(table).iloc[0]
-    >>> row["closest"], row["second"], row["closest is the seed's"]
-    ('Reichelt (6.5 %)', 'Cheng (9 %)', 'yes')
-    """
-    if differences is None or differences.empty:
-        return None
-    seed_best = min(SEED_CORRELATION_DIFFERENCES, key=lambda name: float(SEED_CORRELATION_DIFFERENCES[name][1]))
-    records = []
-    for backend, block in differences.groupby("against", sort=False):
-        ranked = block[block["correlation"] != "Ergun"].sort_values("median difference [%]")
-        if ranked.empty:
-            continue
-        ergun = block[block["correlation"] == "Ergun"]["median difference [%]"]
-        records.append({
-            "backend": backend, "beds": int(block["beds"].max()), "resolved beds": int(block["resolved beds"].max()),
-            "closest": _named_median(ranked.iloc[0]),
-            "second": _named_median(ranked.iloc[1]) if len(ranked) > 1 else "-",
-            "Ergun median [%]": float(ergun.iloc[0]) if not ergun.empty else float("nan"),
-            "closest is the seed's": "yes" if ranked.iloc[0]["correlation"] == seed_best else "no",
-        })
-    return pd.DataFrame(records) if records else None
-
-
-def bed_sweep_convergence(table: pd.DataFrame) -> pd.DataFrame | None:
-    """The SPH sweep's three finest levels per seed bed, against the LBM's finest on the same packing.
-
-    One row per seed bed (validation.study.instances.paper_beds) with three or more SPH
-    runs: their resolutions and k, Celik et al.'s study of the three finest
-    (:func:`validation.convergence.convergence_study`: convergence type, observed order,
-    Richardson value, fine-grid GCI) and, where the LBM ran the bed, its finest k with the
-    ratios of the finest SPH run and of the Richardson value to it.  None without such beds.
-
-    >>> from validation.study.instances import paper_beds
-    >>> rows = [{"case": "packed-bed", "backend": "sph", "resolution": n, "status": "ok",
-    ...          "permeability": 1e-12 * (1 + 400 / n**2),
-    ...          **{f"param_{k}": v for k, v in paper_beds()[0].parameters().items()}} for n in (40, 60, 90)]
-    >>> row = bed_sweep_convergence(pd.DataFrame(rows)).iloc[0]
-    >>> row["convergence"], round(float(row["order"]), 6), round(float(row["Richardson [m^2]"]) * 1e12, 9)
-    ('monotonic', 2.0, 1.0)
-    """
-    from validation.claims import select_runs
-    from validation.convergence import convergence_study, spacing_from_counts
-    from validation.study.instances import paper_beds
-
-    records = []
-    for bed in paper_beds():
-        runs = _ok(select_runs(table, bed, "sph"))
-        if "permeability" not in runs:
-            continue
-        runs = runs[runs["permeability"].notna()].tail(3)
-        if len(runs) < 3:
-            continue
-        n = runs["resolution"].to_numpy(float)
-        k = runs["permeability"].to_numpy(float)
-        record = {"D/dp": bed.diameter_ratio, "SPH across": " / ".join(f"{v:g}" for v in n),
-                  "k_SPH finest [m^2]": k[-1]}
-        try:
-            study = convergence_study(spacing_from_counts(n, 1), k)
-        except ValueError as error:
-            record.update({"convergence": f"no study: {error}", "order": float("nan"),
-                           "Richardson [m^2]": float("nan"), "GCI fine [%]": float("nan")})
-        else:
-            record.update({"convergence": study.convergence_type, "order": study.observed_order,
-                           "Richardson [m^2]": study.extrapolated, "GCI fine [%]": 100.0 * study.gci_fine})
-        lbm = _ok(select_runs(table, bed, "lbm"))
-        k_lbm = (float(lbm["permeability"].dropna().iloc[-1]) if "permeability" in lbm and lbm["permeability"].notna().any()
-                 else float("nan"))
-        record.update({"k_LBM finest [m^2]": k_lbm, "SPH finest / LBM": k[-1] / k_lbm,
-                       "Richardson / LBM": record["Richardson [m^2]"] / k_lbm})
-        records.append(record)
-    return pd.DataFrame(records) if records else None
-
-
-def bed_backends_on_shared_packings(table: pd.DataFrame) -> pd.DataFrame | None:
-    """The FEM and the resolved SPH against the LBM's band, on each packing all of them ran.
-
-    One row per bed (the seed beds and the resolution study's, validation.study.instances)
-    with an LBM study of four levels or more (:func:`validation.study.claims.lbm_resolution_study`)
-    and an FEM run or a resolved SPH run of the same case.  The LBM's finest k and its band
-    (the exact k lies within finest x (1 +- band)), its limit, and over the finest: the finest
-    FEM, the FEM without its shrink (over 1 + FEM_SHRINK_EFFECT) and the finest resolved SPH.
-    "inside" where the ratio's distance from 1 is at most the sizes of the errors added: the
-    LBM's band plus FEM_MESH_ERROR (the unshrunk FEM), or plus SPH_BED_STATED_ACCURACY (the
-    SPH).  None without such packings.
-
-    >>> from validation.study.instances import BED_STUDY
-    >>> params = {f"param_{k}": v for k, v in BED_STUDY.parameters().items()}
-    >>> rows = [{"case": "packed-bed", "backend": "lbm", "resolution": n, "status": "ok",
-    ...          "permeability": 1e-12 * (1 + 3 / n**2), **params} for n in (12, 16, 24, 32)]
-    >>> rows.append({"case": "packed-bed", "backend": "fem", "resolution": 6, "status": "ok",
-    ...              "permeability": 1.11e-12, **params})
-    >>> row = bed_backends_on_shared_packings(pd.DataFrame(rows)).iloc[0]
-    >>> row["packing"], row["FEM unshrunk / LBM"], row["FEM inside"], row["SPH / LBM"]
-    ('D/dp = 5.2, 3.25 d_p, seed 0', '0.997', 'yes', '')
-    """
-    from validation.claims import finest_ok, select_runs
-    from validation.study.claims import lbm_resolution_study
-    from validation.study.instances import (
-        BED_STUDY,
-        FEM_MESH_ERROR,
-        FEM_SHRINK_EFFECT,
-        SPH_BED_STATED_ACCURACY,
-        paper_beds,
-    )
-
-    records = []
-    for bed in (*paper_beds(), BED_STUDY):
-        _, study = lbm_resolution_study(table, bed, "permeability", minimum=4)
-        if study is None or study.band is None:
-            continue
-        _, fem = finest_ok(table, bed, "fem", "permeability")
-        sph = _ok(select_runs(table, bed, "sph"))
-        if "permeability" in sph:
-            sph = sph[sph["permeability"].notna()]
-        sph = sph[resolved_mask(sph)] if not sph.empty else sph
-        if fem is None and sph.empty:
-            continue
-        record = {"packing": f"D/dp = {bed.diameter_ratio:g}, {bed.length_in_particle_diameters:g} d_p, "
-                             f"seed {bed.packing_seed}",
-                  "k_LBM finest [m^2]": study.finest, "LBM band [%]": round(100.0 * study.band, 1),
-                  "k_LBM limit [m^2]": study.extrapolated if study.extrapolated is not None else float("nan"),
-                  "FEM / LBM": "", "FEM unshrunk / LBM": "", "FEM inside": "", "SPH / LBM": "", "SPH inside": ""}
-        if fem is not None:
-            ratio = float(fem["permeability"]) / study.finest
-            unshrunk = ratio / (1.0 + FEM_SHRINK_EFFECT)
-            record.update({"FEM / LBM": f"{ratio:.3f} ({fem['resolution']:g} per d_p)",
-                           "FEM unshrunk / LBM": f"{unshrunk:.3f}",
-                           "FEM inside": "yes" if abs(unshrunk - 1.0) <= study.band + FEM_MESH_ERROR else "no"})
-        if not sph.empty:
-            finest = sph.sort_values("resolution").iloc[-1]
-            ratio = float(finest["permeability"]) / study.finest
-            record.update({"SPH / LBM": f"{ratio:.3f} ({finest['resolution']:g} across)",
-                           "SPH inside": "yes" if abs(ratio - 1.0) <= study.band + SPH_BED_STATED_ACCURACY else "no"})
-        records.append(record)
-    return pd.DataFrame(records) if records else None
-
-
-def lbm_bed_convergence(table: pd.DataFrame) -> pd.DataFrame | None:
-    """The LBM's resolution study per seed bed: its levels, k, and the uncertainty of the finest.
-
-    One row per seed bed (validation.study.instances.paper_beds) with three LBM runs or more:
-    the voxels per d_p the lattice realised, k at each, and
-    :func:`validation.study.claims.lbm_resolution_study` (four or more runs: Eca & Hoekstra's
-    least squares; three: the fine-grid GCI): the fitted order, the extrapolated k, the band
-    around the finest run, and the finest over the extrapolated value.  None without such beds.
-
-    >>> from validation.study.instances import paper_beds
-    >>> rows = [{"case": "packed-bed", "backend": "lbm", "resolution": n, "status": "ok",
-    ...          "permeability": 1e-12 * (1 + 10 / n**2),
-    ...          **{f"param_{k}": v for k, v in paper_beds()[0].parameters().items()}} for n in (8, 12, 16, 24)]
-    >>> row = lbm_bed_convergence(pd.DataFrame(rows)).iloc[0]
-    >>> row["method"], round(float(row["order"]), 6), round(float(row["extrapolated [m^2]"]) * 1e12, 9)
-    ('least squares', 2.0, 1.0)
-    """
-    from validation.study.claims import lbm_resolution_study
-    from validation.study.instances import paper_beds
-
-    records = []
-    for bed in paper_beds():
-        rows, study = lbm_resolution_study(table, bed, "permeability")
-        if study is None:
-            continue
-        ok = _ok(rows)
-        ok = ok[ok["permeability"].notna()].sort_values("resolution")
-        realised = _realised_resolutions(ok)
-        extrapolated = study.extrapolated if study.extrapolated is not None else float("nan")
-        records.append({
-            "D/dp": bed.diameter_ratio,
-            "voxels per d_p": " / ".join(f"{n:.4g}" for n in realised),
-            "k [1e-12 m^2]": " / ".join(f"{k * 1e12:.5g}" for k in study.values),
-            "method": study.method,
-            "order": study.order if study.order is not None else float("nan"),
-            "extrapolated [m^2]": extrapolated,
-            "band [%]": 100.0 * study.band if study.band is not None else float("nan"),
-            "finest / extrapolated": study.finest / extrapolated,
-        })
-    return pd.DataFrame(records) if records else None
-
-
-def axial_core_flow_fraction(wall_distance_dp, superficial_ratio, diameter_ratio: float,
-                             core_radius_dp: float = 0.5) -> float:
-    r"""Fraction of a bed's flow that passes within ``core_radius_dp`` d_p of the tube's axis.
-
-    From a radial profile of the local superficial velocity over U (the records'
-    ``profile_velocity_ratio`` on the annuli of :func:`validation.beds.profiles.radial_bins`,
-    whose centres ``wall_distance_dp`` are in d_p from the wall, the first annulus starting on
-    it): :math:`\sum_k (u_k / U) A_k / (\pi R^2)` over the annuli inside the core, the one
-    that straddles its edge by the part of its area inside (R = D / 2 in d_p).  A packing that
-    leaves a channel open along the axis shows as a core share of the flow far above its
-    share of the area, :math:`(r_c / R)^2`.
-
-    >>> round(axial_core_flow_fraction([0.25, 0.75, 1.25, 1.75, 2.25, 2.75], [1.0] * 6, 6.0), 6)  # plug flow
-    0.027778
-    """
-    centres = np.asarray(wall_distance_dp, dtype=float)
-    ratio = np.asarray(superficial_ratio, dtype=float)
-    radius = 0.5 * float(diameter_ratio)
-    edges = np.zeros(centres.size + 1)
-    for k, centre in enumerate(centres):  # annuli abut: each centre is its edges' midpoint
-        edges[k + 1] = 2.0 * centre - edges[k]
-    outer = radius - edges[:-1]
-    inner = np.maximum(radius - edges[1:], 0.0)
-    inside = np.clip(np.minimum(outer, core_radius_dp) ** 2 - inner ** 2, 0.0, None)
-    return float(np.nansum(ratio * inside) / radius**2)
-
-
-def bed_correlations_against_lbm(table: pd.DataFrame) -> pd.DataFrame | None:
-    """Which correlations hold for the seed beds within the LBM's own uncertainty.
-
-    Per seed bed (validation.study.instances.paper_beds, the case packings) whose LBM
-    resolution study gives a band (:func:`validation.study.claims.lbm_resolution_study`:
-    four or more levels, Eca & Hoekstra's least squares; three, the fine-grid GCI), each
-    correlation's k (Ergun and ``WALL_CORRELATIONS``, at the packing's porosity, from the
-    finest run's record) is inside when :math:`|k_{corr} / k_{LBM} - 1|` is at most that
-    band around the finest LBM k.  One row per correlation: the beds judged, how many are
-    inside, the D/dp of those outside, the range of k_corr / k_LBM, and the verdict:
-    "holds" (inside at every bed), "fails" (outside at every bed) or "n of N".  A correlation inside at every bed is not
-    told apart from the others inside by these runs; one outside at every bed is ruled out
-    by more than the LBM's uncertainty.  None without such beds.
-
-    >>> from validation.study.instances import paper_beds
-    >>> bed = paper_beds()[0]
-    >>> rows = [{"case": "packed-bed", "backend": "lbm", "resolution": n, "status": "ok",
-    ...          "permeability": 1e-12 * (1 + 10 / n**2), "ergun_permeability": 1.3e-12, "k_reichelt": 1.01e-12,
-    ...          **{f"param_{k}": v for k, v in bed.parameters().items()}} for n in (8, 12, 16, 24)]
-    >>> verdicts = bed_correlations_against_lbm(pd.DataFrame(rows)).set_index("correlation")["verdict"]
-    >>> verdicts["Ergun"], verdicts["Reichelt"]
-    ('fails', 'holds')
-    """
-    from validation.study.claims import lbm_resolution_study
-    from validation.study.instances import paper_beds
-
-    judged: dict[str, list[tuple[float, float, bool]]] = {}
-    for bed in paper_beds():
-        rows, study = lbm_resolution_study(table, bed, "permeability")
-        if study is None or study.band is None:
-            continue
-        ok = _ok(rows)
-        finest = ok[ok["permeability"].notna()].sort_values("resolution").iloc[-1]
-        columns = {"Ergun": "ergun_permeability", **_correlation_columns(ok)}
-        for name, column in columns.items():
-            value = float(finest.get(column, float("nan")))
-            if np.isfinite(value):
-                ratio = value / study.finest
-                judged.setdefault(name, []).append((bed.diameter_ratio, ratio, abs(ratio - 1.0) <= study.band))
-    if not judged:
-        return None
-    records = []
-    for name, results in judged.items():
-        ratios = np.array([ratio for _, ratio, _ in results])
-        outside = [f"{ratio:g}" for ratio, _, within in results if not within]
-        inside = len(results) - len(outside)
-        verdict = "holds" if not outside else "fails" if inside == 0 else f"{inside} of {len(results)}"
-        records.append({"correlation": name, "beds": len(results), "inside the LBM band": inside,
-                        "outside at D/dp": ", ".join(outside) if 0 < len(outside) < len(results) else
-                        ("all" if outside else "-"),
-                        "k_corr / k_LBM": f"{ratios.min():.3f}-{ratios.max():.3f}", "verdict": verdict})
-    return pd.DataFrame(records)
-
-
-#: The order at which each packing of the ensemble is extrapolated from its two levels
-#: (:func:`bed_packing_scatter`): the case packings' four-level fits give 1.6-2.1
-#: (docs/2026-12-17-lbm.md, "The paper tier's beds with Bouzidi walls").
-PACKING_ENSEMBLE_ORDER = 2.0
-
-
-def _realised_resolutions(rows: pd.DataFrame) -> np.ndarray:
-    """Per LBM run of ``rows``, the voxels per d_p the lattice realised, else the resolution asked for."""
-    if "lattice_voxels_per_diameter" not in rows:
-        return rows["resolution"].to_numpy(float)
-    return rows["lattice_voxels_per_diameter"].fillna(rows["resolution"]).to_numpy(float)
-
-
-def _realised_voxels(row: pd.Series, nominal: float) -> float:
-    """Voxels per d_p the lattice realised (``lattice_voxels_per_diameter``), else the one asked for."""
-    value = float(row.get("lattice_voxels_per_diameter", float("nan")))
-    return value if np.isfinite(value) else nominal
-
-
-def _packing_ensemble_rows(table: pd.DataFrame, bed) -> pd.DataFrame:
-    """Per packing of ``bed``'s ensemble (seed 0 and PACKING_ENSEMBLE_SEEDS) with LBM runs at both
-    LBM_PACKING_ENSEMBLE_RESOLUTIONS: seed, porosity, realised voxels per d_p, k at each level, the
-    two-level Richardson value, and the finer run's correlation columns."""
-    from validation.claims import select_runs
-    from validation.study.instances import LBM_PACKING_ENSEMBLE_RESOLUTIONS, PACKING_ENSEMBLE_SEEDS
-
-    coarse_n, fine_n = LBM_PACKING_ENSEMBLE_RESOLUTIONS
-    records = []
-    for seed in (bed.packing_seed, *PACKING_ENSEMBLE_SEEDS):
-        ok = _ok(select_runs(table, dataclasses.replace(bed, packing_seed=seed), "lbm"))
-        if ok.empty or "permeability" not in ok:
-            continue
-        ok = ok[ok["permeability"].notna()]
-        levels = {n: ok[np.isclose(ok["resolution"].astype(float), n)] for n in (coarse_n, fine_n)}
-        if any(rows.empty for rows in levels.values()):
-            continue
-        coarse, fine = levels[coarse_n].iloc[-1], levels[fine_n].iloc[-1]
-        n_c, n_f = _realised_voxels(coarse, coarse_n), _realised_voxels(fine, fine_n)
-        k_c, k_f = float(coarse["permeability"]), float(fine["permeability"])
-        record = {"seed": seed, "porosity": float(fine.get("porosity", float("nan"))), "n_coarse": n_c, "n_fine": n_f,
-                  "k_coarse": k_c, "k_fine": k_f,
-                  "richardson": richardson_extrapolate([1.0 / n_c, 1.0 / n_f], [k_c, k_f], PACKING_ENSEMBLE_ORDER),
-                  "Ergun": float(fine.get("ergun_permeability", float("nan")))}
-        record.update({name: float(fine[column]) for name, column in _correlation_columns(ok).items()})
-        records.append(record)
-    return pd.DataFrame(records)
-
-
-#: Fewest packings of a D/dp for its row in :func:`bed_packing_scatter` (a standard deviation of
-#: two says little).
-PACKING_SCATTER_MIN_PACKINGS = 3
-
-
-def bed_packing_scatter(table: pd.DataFrame, correlation: str = "Reichelt") -> pd.DataFrame | None:
-    """How far one packing stands from others of the same D/dp, by the LBM, against a correlation.
-
-    Per seed bed (validation.study.instances.paper_beds, then the long beds of long_beds) with
-    LBM runs at both LBM_PACKING_ENSEMBLE_RESOLUTIONS on at least PACKING_SCATTER_MIN_PACKINGS of its packings
-    (the case packing, seed 0, and PACKING_ENSEMBLE_SEEDS): k / k_corr at the finer level for
-    the case packing and over the packings (mean, sample standard deviation, and the case
-    packing's distance from the mean in standard deviations); then k_corr over the LBM's limit.
-    Each packing's limit is its two-level Richardson value
-    (:func:`validation.convergence.richardson_extrapolate`, p = PACKING_ENSEMBLE_ORDER) times
-    the case packing's ratio of its own least-squares limit (four levels or more,
-    :func:`validation.study.claims.lbm_resolution_study`) to its two-level value, so that the
-    case packing keeps its full study and the others share its correction; without such a
-    study the two-level values stand alone.  The mean of k_corr / k over the packings is
-    given with its standard error, sd / sqrt(n).  ``correlation``: "Ergun" or a name of
-    ``WALL_CORRELATIONS``.  None without such beds.
-
-    >>> from validation.study.instances import paper_beds
-    >>> bed = paper_beds()[0]
-    >>> rows = [{"case": "packed-bed", "backend": "lbm", "resolution": n, "status": "ok", "porosity": 0.42,
-    ...          "permeability": 1e-12 * m * (1 + 10 / n**2), "ergun_permeability": 1.3e-12, "k_reichelt": 1e-12,
-    ...          **{f"param_{k}": v for k, v in dataclasses.replace(bed, packing_seed=seed).parameters().items()}}
-    ...         for seed, m in ((0, 1.0), (1, 1.1), (2, 0.9)) for n in (8, 12)]
-    >>> row = bed_packing_scatter(pd.DataFrame(rows)).iloc[0]
-    >>> int(row["packings"]), row["k / k_corr at 12, mean"], row["scatter (sd)"]
-    (3, '1.069', '10.0 %')
-    >>> row["k_corr / k limit, mean"]
-    '1.007 +- 0.058'
-    """
-    from validation.study.instances import LBM_PACKING_ENSEMBLE_RESOLUTIONS
-
-    fine_n = LBM_PACKING_ENSEMBLE_RESOLUTIONS[-1]
-    def text(value, form):
-        return "-" if not np.isfinite(value) else format(value, form)
-
-    records = []
-    for ensemble in packing_ensembles(table):
-        numbers = packing_scatter_numbers(ensemble, correlation)
-        if numbers is None:
-            continue
-        packings = ensemble["packings"]
-        records.append({
-            "D/dp": f"{ensemble['bed'].diameter_ratio:g}",
-            "length [d_p]": f"{ensemble['bed'].length_in_particle_diameters:g}", "packings": len(packings),
-            "porosity": f"{packings['porosity'].min():.4f}-{packings['porosity'].max():.4f}",
-            f"k / k_corr at {fine_n:g}, case packing": text(numbers["case"], ".3f"),
-            f"k / k_corr at {fine_n:g}, mean": f"{numbers['mean']:.3f}",
-            "scatter (sd)": f"{100 * numbers['scatter']:.1f} %",
-            "case packing from the mean": text(numbers["case_distance"], "+.2f") + (" sd" if np.isfinite(
-                numbers["case_distance"]) else ""),
-            "k_corr / k limit, case packing": text(numbers["case_limit_ratio"], ".3f"),
-            "k_corr / k limit, mean": f"{numbers['limit_ratio']:.3f} +- {numbers['limit_ratio_error']:.3f}",
-            "limits": ensemble["limits"]})
-    return pd.DataFrame(records) if records else None
-
-
-def packing_ensembles(table: pd.DataFrame) -> list[dict[str, Any]]:
-    """Per seed bed, the slices (paper_beds) then the long beds (long_beds), with at least
-    PACKING_SCATTER_MIN_PACKINGS packings run at both ensemble levels:
-    ``bed``, ``packings`` (one row per packing: seed, porosity, k at both levels, the two-level value,
-    ``limit`` [m^2] and the correlations' k) and ``limits`` (how the limits were found), as
-    :func:`bed_packing_scatter` describes."""
-    from validation.study.claims import lbm_resolution_study
-    from validation.study.instances import long_beds, paper_beds
-
-    ensembles = []
-    for bed in (*paper_beds(), *long_beds()):
-        packings = _packing_ensemble_rows(table, bed)
-        if len(packings) < PACKING_SCATTER_MIN_PACKINGS:
-            continue
-        case = packings[packings["seed"] == bed.packing_seed]
-        scale, how = 1.0, "two levels"
-        _, study = lbm_resolution_study(table, bed, "permeability", minimum=4)
-        if not case.empty and study is not None and study.method == "least squares":
-            scale = study.extrapolated / float(case["richardson"].iloc[0])
-            how = f"scaled by {scale:.3f}"
-        ensembles.append({"bed": bed, "packings": packings.assign(limit=packings["richardson"] * scale),
-                          "limits": how})
-    return ensembles
-
-
-def packing_scatter_numbers(ensemble: dict[str, Any], correlation: str) -> dict[str, float] | None:
-    """One ensemble of :func:`packing_ensembles` against ``correlation``: k / k_corr at the finer level
-    (``mean``, relative sample sd ``scatter``, the case packing's ``case`` and its ``case_distance`` in
-    sd; NaN without the case packing), k_corr over the limit (``case_limit_ratio``, the mean
-    ``limit_ratio`` and its standard error ``limit_ratio_error``). None if no packing has the
-    correlation."""
-    packings = ensemble["packings"]
-    if correlation not in packings:
-        return None
-    at_fine = packings["k_fine"] / packings[correlation]
-    limit_ratio = packings[correlation] / packings["limit"]
-    mean, sd = float(at_fine.mean()), float(at_fine.std(ddof=1))
-    numbers = {"mean": mean, "scatter": sd / mean, "case": float("nan"), "case_distance": float("nan"),
-               "case_limit_ratio": float("nan"), "limit_ratio": float(limit_ratio.mean()),
-               "limit_ratio_error": float(limit_ratio.std(ddof=1) / np.sqrt(len(packings)))}
-    case = packings.index[packings["seed"] == ensemble["bed"].packing_seed]
-    if len(case):
-        numbers["case"] = float(at_fine[case[0]])
-        numbers["case_distance"] = (numbers["case"] - mean) / sd if sd > 0 else float("nan")
-        numbers["case_limit_ratio"] = float(limit_ratio[case[0]])
-    return numbers
-
-
-def bed_correlation_table(table: pd.DataFrame) -> pd.DataFrame | None:
-    """Average and median |k_corr - k| / k [%] per correlation over the beds, beside the seed's.
-
-    One block of rows per backend (``against``: the permeability the correlations are
-    compared with, SPH first; per backend and bed length where the beds have more than one
-    length), the finest run per bed; Ergun (at each packing's porosity)
-    is a row of each. The resolution-study bed (validation.study.instances.BED_STUDY) is left
-    out: it is another packing at the sweep's smallest D/dp, drawn in its own figure, and
-    would count D/dp = 5.2 twice. None without bed runs.
-    """
-    from validation.claims import select_runs
-    from validation.study.instances import BED_STUDY
-
-    rows = _bed_runs(table)
-    if rows.empty:
-        return None
-    study = pd.concat([select_runs(rows, BED_STUDY, backend) for backend in rows["backend"].unique()])
-    rows = rows.drop(index=study.index)
-    if rows.empty:
-        return None
-    records = []
-    # beds of another length are other packings (the seed's 2.2 d_p slices pack differently from
-    # long beds: docs/2026-12-17-lbm.md, "The bed length"): a block of their own
-    lengths = (rows["param_length_in_particle_diameters"] if "param_length_in_particle_diameters" in rows
-               else pd.Series(np.nan, index=rows.index))
-    several = lengths.nunique(dropna=False) > 1
-    blocks = sorted(rows.groupby([rows["backend"], lengths], dropna=False).groups.items(),
-                    key=lambda item: (item[0][0] != "sph", item[0][0], item[0][1]))
-    for (name, length), index in blocks:
-        runs = rows.loc[index]
-        backend = f"{name}, {length:g} d_p" if several else name
-        k = runs["permeability"].to_numpy(float)
-        low, high = runs["param_diameter_ratio"].min(), runs["param_diameter_ratio"].max()
-        ratios = f"{low:g}" if low == high else f"{low:g}-{high:g}"
-        columns = dict(_correlation_columns(runs))
-        if "ergun_permeability" in runs:
-            columns = {"Ergun": "ergun_permeability", **columns}
-        for name, column in columns.items():
-            value = runs[column].to_numpy(float)
-            diff = 100.0 * np.abs(value - k) / k
-            diff = diff[np.isfinite(diff)]
-            seed_avg, seed_median = SEED_CORRELATION_DIFFERENCES.get(name, _SEED_OTHERS if name != "Ergun"
-                                                                     else ("-", "-"))
-            records.append({"against": backend, "correlation": name, "beds": int(diff.size),
-                            "resolved beds": int(resolved_mask(runs).sum()),
-                            "D/dp": ratios,
-                            # one decimal: the seed's columns are whole per cent
-                            "average difference [%]": round(float(diff.mean()), 1) if diff.size else float("nan"),
-                            "median difference [%]": round(float(np.median(diff)), 1) if diff.size else float("nan"),
-                            "seed average [%]": seed_avg, "seed median [%]": seed_median})
-    return pd.DataFrame(records)
-
-
-def bed_study_runs(table: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
-    """(SPH, FEM, LBM) successful runs of the bed resolution study (validation.study.instances.BED_STUDY),
-    sorted by resolution; empty frames where there are none."""
-    from validation.claims import select_runs
-    from validation.study.instances import BED_STUDY
-
-    runs = []
-    for backend in ("sph", "fem", "lbm"):
-        rows = select_runs(table, BED_STUDY, backend)
-        if not rows.empty:
-            rows = rows[(rows["status"] == "ok") & rows["permeability"].notna()] if "permeability" in rows \
-                else rows.iloc[0:0]
-        runs.append(rows)
-    return runs[0], runs[1], runs[2]
-
-
-def bed_study_lbm(table: pd.DataFrame):
-    """The LBM's resolution study of the study bed's 75 spheres, whole
-    (:func:`validation.study.claims.lbm_resolution_study` with four or more levels: Eca &
-    Hoekstra's least squares); None with fewer levels or without an error estimate."""
-    from validation.study.claims import lbm_resolution_study
-    from validation.study.instances import BED_STUDY
-
-    _, study = lbm_resolution_study(table, BED_STUDY, "permeability", minimum=4)
-    return None if study is None or study.band is None else study
-
-
-def bed_study_convergence(table: pd.DataFrame):
-    """Celik et al.'s study (validation.convergence.convergence_study) of the SPH permeability of
-    the bed resolution study, against the FEM's finest value on the same packing; None with
-    fewer than three SPH resolutions or no FEM run."""
-    from validation.convergence import convergence_study, spacing_from_counts
-
-    sph, fem, _ = bed_study_runs(table)
-    if len(sph) < 3 or fem.empty:
-        return None
-    return convergence_study(spacing_from_counts(sph["resolution"].to_numpy(float), 1),
-                             sph["permeability"].to_numpy(float), float(fem["permeability"].iloc[-1]))
-
-
-def bed_resolution_figure(table: pd.DataFrame) -> Figure | None:
-    """The SPH bed permeability against resolution beside the FEM and the LBM on the same packing.
-
-    Left: k against lattice spacings across D (SPH particles; LBM voxels, D/dp voxels per
-    d_p), the FEM values (one per mesh) as lines, the SPH's Richardson value with the
-    fine-grid GCI band where its study is monotonic, and the LBM's least-squares limit with
-    the band of its finest run (:func:`bed_study_lbm`). Right: |k_SPH / k_ref - 1| against
-    particles across D, log-log, for the finest FEM and for the LBM's limit. None without
-    SPH runs of the study.
-    """
-    from validation.study.instances import BED_STUDY
-
-    sph, fem, lbm = bed_study_runs(table)
-    if sph.empty:
-        return None
-    n = sph["resolution"].to_numpy(float)
-    k = sph["permeability"].to_numpy(float)
-    fig = Figure(figsize=(10.0, 4.2), layout="constrained")
-    ax, ax_err = fig.subplots(1, 2)
-    ax.plot(n, k, "-", color="0.6", lw=0.8)
-    _points(ax.plot, n, k, "o", resolved_mask(sph), "SPH", ms=7, color="C1")
-    for number, (_, row) in enumerate(fem.iterrows()):
-        ax.axhline(row["permeability"], color="C0", lw=0.8 + 0.5 * number, ls="--",
-                   label=f"FEM, {row['resolution']:g} elements per d_p")
-    right = n.max()
-    if not lbm.empty:
-        realised = _realised_resolutions(lbm) * BED_STUDY.diameter_ratio
-        ax.plot(realised, lbm["permeability"].to_numpy(float), "s-", color="C3", ms=5, lw=0.8,
-                label="LBM, spheres whole (voxels across)")
-        right = max(right, realised.max())
-    # the limits to the right of every run they extrapolate
-    study = bed_study_convergence(table)
-    if study is not None and np.isfinite(study.extrapolated):
-        band = study.uncertainty if np.isfinite(study.uncertainty) else 0.0  # absolute, >= 0
-        ax.errorbar([right * 1.1], [study.extrapolated], yerr=[[band], [band]], fmt="D",
-                    color="C2", capsize=4, label=f"SPH Richardson (order {study.observed_order:.2f}) +- GCI")
-    lbm_study = bed_study_lbm(table)
-    if lbm_study is not None:
-        band = lbm_study.band * lbm_study.finest  # the band is relative to the finest run
-        ax.errorbar([right * 1.18], [lbm_study.extrapolated], yerr=[[band], [band]], fmt="D", color="C3", capsize=4,
-                    label=f"LBM limit (p {lbm_study.order:.2f}) +- band of its finest")
-    ax.set_xlabel("SPH particles or LBM voxels across the tube")
-    ax.set_ylabel("permeability k [m^2]")
-    ax.set_title("Bed resolution study, D/dp = 5.2, one packing", fontsize=10)
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7)
-    references = []
-    if not fem.empty:
-        references.append(("the finest FEM (spheres shrunk)", float(fem["permeability"].iloc[-1]), "C0"))
-    if lbm_study is not None:
-        references.append(("the LBM's limit (spheres whole)", float(lbm_study.extrapolated), "C3"))
-    for label, reference, colour in references:
-        error = np.abs(k / reference - 1.0)
-        ax_err.loglog(n, error, "-", color=colour, lw=0.8)
-        _points(ax_err.loglog, n, error, "o", resolved_mask(sph), f"SPH against {label}", ms=7, color=colour)
-    if references:
-        ax_err.set_xlabel("SPH particles across the tube")
-        ax_err.set_ylabel("|k_SPH / k_ref - 1|")
-        ax_err.grid(True, which="both", alpha=0.3)
-        ax_err.legend(fontsize=7)
-    else:
-        ax_err.set_axis_off()
-    return fig

@@ -249,21 +249,21 @@ def _bed_table():
 
 
 def test_report_draws_the_bed_figures_and_table():
-    from reports import build, figures
+    from reports import bed_captions, bed_tables, build
 
     table = _bed_table()
-    differences = figures.bed_correlation_table(table)
+    differences = bed_tables.bed_correlation_table(table)
     reichelt = differences.set_index("correlation").loc["Reichelt"]
     assert reichelt["beds"] == 3 and reichelt["seed median [%]"] == "26"
     ergun = differences.set_index("correlation").loc["Ergun"]
     assert ergun["median difference [%]"] == pytest.approx(100 * (1 - 1 / 1.2), abs=0.05)
     report = build.collect_report(table, "quick")
     titles = [title for title, _ in report.figures]
-    for title in (build.BED_PERMEABILITY_TITLE, build.BED_DARCY_TITLE, build.BED_PROFILE_TITLE):
+    for title in (bed_captions.BED_PERMEABILITY_TITLE, bed_captions.BED_DARCY_TITLE, bed_captions.BED_PROFILE_TITLE):
         assert title in titles
-    assert report.tables and report.tables[0][0] == build.BED_TABLE_TITLE
+    assert report.tables and report.tables[0][0] == bed_captions.BED_TABLE_TITLE
     # the ranking drawn from it: the SPH's closest correlation, by median, is the table's
-    assert report.tables[1][0] == build.BED_RANKING_TITLE
+    assert report.tables[1][0] == bed_captions.BED_RANKING_TITLE
     ranking = report.tables[1][1].set_index("backend").loc["sph"]
     sph = differences[(differences["against"] == "sph") & (differences["correlation"] != "Ergun")]
     best = sph.sort_values("median difference [%]").iloc[0]
@@ -274,7 +274,7 @@ def test_report_draws_the_bed_figures_and_table():
 def test_bed_correlation_table_has_one_block_per_backend_without_the_study_bed():
     import pandas as pd
 
-    from reports import figures
+    from reports import bed_tables
     from validation.study.instances import BED_STUDY
 
     sph = _bed_table()
@@ -284,7 +284,7 @@ def test_bed_correlation_table_has_one_block_per_backend_without_the_study_bed()
     study = sph.iloc[:1].copy()
     study["param_length_in_particle_diameters"] = BED_STUDY.length_in_particle_diameters
     study["permeability"] = 1e3 * study["ergun_permeability"]  # would dominate the averages
-    differences = figures.bed_correlation_table(pd.concat([sph, fem, study], ignore_index=True))
+    differences = bed_tables.bed_correlation_table(pd.concat([sph, fem, study], ignore_index=True))
     assert list(differences["against"].unique()) == ["sph", "fem"]
     ergun = differences.set_index(["against", "correlation"]).loc[("fem", "Ergun")]
     assert ergun["beds"] == 1 and ergun["D/dp"] == "5.2"
@@ -309,7 +309,7 @@ def test_report_without_bed_runs_says_so():
 def test_bed_profile_figure_draws_each_backend_at_the_largest_ratio():
     import pandas as pd
 
-    from reports import figures
+    from reports import bed_figures
 
     sph = _bed_table()
     largest = sph["param_diameter_ratio"].max()
@@ -318,7 +318,7 @@ def test_bed_profile_figure_draws_each_backend_at_the_largest_ratio():
     lbm = lbm.drop(columns=["profile_sph_porosity"])
     lbm["profile_voxel_porosity"] = [[0.85, 0.25]]
     lbm["profile_velocity_ratio"] = [[2.2, 0.4]]
-    fig = figures.bed_profile_figure(pd.concat([sph, lbm], ignore_index=True))
+    fig = bed_figures.bed_profile_figure(pd.concat([sph, lbm], ignore_index=True))
     porosity_axis, velocity_axis = fig.axes
     velocity_lines = {line.get_label(): list(line.get_ydata()) for line in velocity_axis.get_lines()}
     assert len(velocity_lines) == 2

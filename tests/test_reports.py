@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from reports import build, figures, pdf, records
+from reports import bed_captions, bed_figures, bed_tables, build, figures, pdf, records
 from reports.document import FigureBlock, Inline, Link, Section, TableBlock, anchor, links, outline
 from validation.cases import CylinderArray, PlanePoiseuille, SphereArray
 from validation.study import claims as claims_module
@@ -278,10 +278,10 @@ def test_darcy_figure_leaves_out_bed_runs_without_a_darcy_fit():
              darcy_pressure_gradient=[4.0, 8.0], darcy_slope=4e4, darcy_r2=1.0),
         _row(bed, "fem", 5, permeability=1.8e-12, porosity=0.43),
     ])
-    fig = figures.bed_darcy_figure(table)
+    fig = bed_figures.bed_darcy_figure(table)
     labels = [text.get_text() for text in fig.axes[0].get_legend().get_texts()]
     assert len(labels) == 1 and "sph" in labels[0]
-    assert figures.bed_darcy_figure(table[table["backend"] == "fem"]) is None
+    assert bed_figures.bed_darcy_figure(table[table["backend"] == "fem"]) is None
 
 
 def test_permeability_figure_keeps_a_bed_of_another_length_apart():
@@ -293,8 +293,8 @@ def test_permeability_figure_keeps_a_bed_of_another_length_apart():
         _row(QUICK_BED, "sph", 32, permeability=1.0e-11, porosity=0.436, ergun_permeability=2.6e-12),
         _row(BED_STUDY, "sph", 48, permeability=6.0e-12, porosity=0.43, ergun_permeability=2.5e-12),
     ])
-    assert len(figures._bed_runs(table)) == 2
-    fig = figures.bed_permeability_figure(table)
+    assert len(bed_tables.finest_bed_runs(table)) == 2
+    fig = bed_figures.bed_permeability_figure(table)
     labels = [text.get_text() for text in fig.axes[0].get_legend().get_texts()]
     assert "sph, beds 2.2 d_p long, not resolved" in labels and "sph, beds 3.25 d_p long, not resolved" in labels
 
@@ -307,11 +307,11 @@ def test_correlation_table_gives_long_beds_a_block_of_their_own():
     quantities = dict(porosity=0.43, ergun_permeability=2.5e-12, k_reichelt=1.8e-12)
     table = pd.DataFrame([_row(slice_, "lbm", 16, permeability=1.9e-12, **quantities),
                           _row(long, "lbm", 12, permeability=1.5e-12, **quantities)])
-    blocks = figures.bed_correlation_table(table)
+    blocks = bed_tables.bed_correlation_table(table)
     assert set(blocks["against"]) == {"lbm, 2.2 d_p", "lbm, 8.8 d_p"}
     reichelt = blocks.set_index(["against", "correlation"])["median difference [%]"]
     assert reichelt[("lbm, 8.8 d_p", "Reichelt")] == pytest.approx(20.0)  # |1.8 - 1.5| / 1.5
-    assert set(figures.bed_correlation_table(table.iloc[[0]])["against"]) == {"lbm"}
+    assert set(bed_tables.bed_correlation_table(table.iloc[[0]])["against"]) == {"lbm"}
 
 
 
@@ -323,7 +323,7 @@ def test_the_sph_sweep_table_sets_each_bed_s_richardson_value_beside_the_lbm():
     rows = [_row(bed, "sph", n, permeability=k0 * (1 + 500.0 / n**2)) for n in (32, 40, 60, 90)]
     rows += [_row(bed, "lbm", 16, permeability=1.03 * k0), _row(paper_beds()[2], "sph", 46, permeability=3e-12)]
     report = build.collect_report(pd.DataFrame(rows), "paper")
-    sweep = dict(report.tables)[build.BED_SWEEP_TITLE]
+    sweep = dict(report.tables)[bed_captions.BED_SWEEP_TITLE]
     assert len(sweep) == 1  # the bed with one SPH run has no study
     row = sweep.iloc[0]
     assert row["SPH across"] == "40 / 60 / 90"  # the three finest
@@ -341,7 +341,7 @@ def test_the_lbm_bed_study_table_gives_each_bed_its_levels_fit_and_band():
     rows += [_row(beds[3], "lbm", n, permeability=6e-13 * (1 + 10.0 / n**2)) for n in (8, 12, 16)]
     rows += [_row(beds[7], "lbm", n, permeability=1e-13) for n in (8, 12)]
     report = build.collect_report(pd.DataFrame(rows), "paper")
-    study = dict(report.tables)[build.LBM_BED_STUDY_TITLE].set_index("D/dp")
+    study = dict(report.tables)[bed_captions.LBM_BED_STUDY_TITLE].set_index("D/dp")
     assert list(study.index) == [5.2, 7.5]
     assert study.loc[5.2, "voxels per d_p"] == "8.1 / 12.1 / 16.1 / 24.1"
     assert study.loc[5.2, "method"] == "least squares" and study.loc[7.5, "method"] == "GCI"
@@ -361,7 +361,7 @@ def test_the_axial_core_flow_of_poiseuille_flow_in_a_tube():
     profile = 2.0 * (1.0 - (r / (0.5 * ratio)) ** 2)
     for a in (0.5, 1.3, 3.0):
         x = a / (0.5 * ratio)
-        assert figures.axial_core_flow_fraction(centres, profile, ratio, a) == pytest.approx(2 * x**2 - x**4, rel=1e-5)
+        assert bed_tables.axial_core_flow_fraction(centres, profile, ratio, a) == pytest.approx(2 * x**2 - x**4, rel=1e-5)
 
 
 def test_the_correlations_are_judged_against_each_bed_s_lbm_band():
@@ -374,7 +374,7 @@ def test_the_correlations_are_judged_against_each_bed_s_lbm_band():
     for bed, k0 in series.items():
         rows = [_row(bed, "lbm", n, permeability=k0 * (1 + 10.0 / n**2)) for n in (8, 12, 16, 24)]
         bands[bed] = 0.01 * dict(build.collect_report(pd.DataFrame(rows), "paper").tables)[
-            build.LBM_BED_STUDY_TITLE].iloc[0]["band [%]"]
+            bed_captions.LBM_BED_STUDY_TITLE].iloc[0]["band [%]"]
     # Ergun 1.3 x (outside both), Reichelt 0.5 band off (inside both), Cheng inside at 7.5 only
     cheng = {beds[0]: 1 + 1.5 * bands[beds[0]], beds[3]: 1 - 0.5 * bands[beds[3]]}
     # plug flow over annuli 0.1 d_p wide at 5.2 (R = 2.6 d_p): the core's share of the flow is its share of the area
@@ -390,11 +390,11 @@ def test_the_correlations_are_judged_against_each_bed_s_lbm_band():
                  **(plug if bed is beds[0] else channel))
             for bed, k0 in series.items() for n in (8, 12, 16, 24)]
     report = build.collect_report(pd.DataFrame(rows), "paper")
-    verdicts = dict(report.tables)[build.BED_LBM_VERDICT_TITLE].set_index("correlation")
+    verdicts = dict(report.tables)[bed_captions.BED_LBM_VERDICT_TITLE].set_index("correlation")
     assert list(verdicts["verdict"]) == ["fails", "holds", "1 of 2"]
     assert verdicts.loc["Cheng", "outside at D/dp"] == "5.2"
     assert verdicts.loc["Ergun", "k_corr / k_LBM"] == "1.300-1.300"
-    caption = build._caption(build.BED_LBM_VERDICT_TITLE, report.table)
+    caption = build._caption(bed_captions.BED_LBM_VERDICT_TITLE, report.table)
     assert "within the band at every bed: Reichelt;" in caption and "outside at every bed: Ergun." in caption
     assert "Cheng (1 of 2; outside at D/dp = 5.2)" in caption
     assert "by D/dp: 5.2: 3.7 % (3.7 %), 7.5: 4.7 % (1.8 %)." in caption
@@ -420,7 +420,7 @@ def test_the_packing_scatter_sets_each_case_packing_among_others_of_its_d_dp():
                  ergun_permeability=1.3 * k0, k_reichelt=k0)
             for seed, factor in zip(seeds, m) for n in ((8, 12, 16, 24) if seed == bed.packing_seed else (8, 12))]
     table = pd.DataFrame(rows)
-    row = figures.bed_packing_scatter(table).set_index("D/dp").loc["5.2"]
+    row = bed_tables.bed_packing_scatter(table).set_index("D/dp").loc["5.2"]
     at_12 = m * (1 + 3.0 / 12**1.5)
     assert row["packings"] == 6
     assert row["k / k_corr at 12, mean"] == f"{at_12.mean():.3f}"
@@ -430,14 +430,14 @@ def test_the_packing_scatter_sets_each_case_packing_among_others_of_its_d_dp():
     assert row["k_corr / k limit, case packing"] == "1.000"
     assert row["k_corr / k limit, mean"] == f"{np.mean(1 / m):.3f} +- {np.std(1 / m, ddof=1) / np.sqrt(6):.3f}"
     assert row["limits"].startswith("scaled by") and row["limits"] != "scaled by 1.000"
-    caption = build._caption(build.BED_PACKING_SCATTER_TITLE, table)
+    caption = build._caption(bed_captions.BED_PACKING_SCATTER_TITLE, table)
     assert f"scatter by {100 * np.std(m, ddof=1) / m.mean():.1f}-" in caption
     assert f"Ergun {np.mean(1.3 / m):.3f}-{np.mean(1.3 / m):.3f}" in caption
     # without the case packing's four levels the two-level values stand alone, and are not the limit
-    two_level = figures.bed_packing_scatter(table[table["resolution"] <= 12]).iloc[0]
+    two_level = bed_tables.bed_packing_scatter(table[table["resolution"] <= 12]).iloc[0]
     assert two_level["limits"] == "two levels" and two_level["k_corr / k limit, case packing"] != "1.000"
     # two packings are no scatter
-    assert figures.bed_packing_scatter(table[table["param_packing_seed"] <= 1]) is None
+    assert bed_tables.bed_packing_scatter(table[table["param_packing_seed"] <= 1]) is None
 
 
 def test_the_long_beds_packings_get_their_own_rows_and_sentence_with_two_level_limits():
@@ -454,13 +454,13 @@ def test_the_long_beds_packings_get_their_own_rows_and_sentence_with_two_level_l
                 for seed, f in zip((0, *PACKING_ENSEMBLE_SEEDS), m) for n in (8, 12)]
 
     table = pd.DataFrame(rows_of(paper_beds()[0], 1.0) + rows_of(long_beds()[0], 0.9))
-    scatter = figures.bed_packing_scatter(table)
+    scatter = bed_tables.bed_packing_scatter(table)
     assert scatter[["D/dp", "length [d_p]"]].values.tolist() == [["5.2", "2.2"], ["5.2", "8.8"]]
     long_row = scatter.iloc[1]
     # exact second order, so the two-level limits are k0 m 0.9 and Reichelt over them 1 / (0.9 m)
     assert long_row["limits"] == "two levels"
     assert long_row["k_corr / k limit, mean"].startswith(f"{np.mean(1 / (0.9 * m)):.3f} +- ")
-    caption = build._caption(build.BED_PACKING_SCATTER_TITLE, table)
+    caption = build._caption(bed_captions.BED_PACKING_SCATTER_TITLE, table)
     assert "In this campaign (1 D/dp, 2.2 d_p long; the limits of 1 of them are two-level values alone" in caption
     assert "On the long beds (1 D/dp, 8.8 d_p long; the limits of 1 of them" in caption
     assert f"Ergun {np.mean(1.3 / (0.9 * m)):.3f}-{np.mean(1.3 / (0.9 * m)):.3f}" in caption
@@ -474,19 +474,19 @@ def test_bed_resolution_study_is_drawn_and_tabulated_against_the_fem_on_its_pack
     rows += [_row(BED_STUDY, "fem", 3, permeability=1.9e-12), _row(BED_STUDY, "fem", 5, permeability=k_fem),
              _row(QUICK_BED, "sph", 24, permeability=9e-12)]  # another packing: not part of the study
     table = pd.DataFrame(rows)
-    study = figures.bed_study_convergence(table)
+    study = bed_tables.bed_study_convergence(table)
     # the three finest SPH runs of an exact second-order sequence, against the finest FEM
     assert study.observed_order == pytest.approx(2.0, rel=1e-9)
     assert study.extrapolated == pytest.approx(k_fem, rel=1e-9)
     assert study.reference == pytest.approx(k_fem)
     report = build.collect_report(table, "quick")
-    assert build.BED_STUDY_TITLE in [title for title, _ in report.figures]
+    assert bed_captions.BED_STUDY_TITLE in [title for title, _ in report.figures]
     gci_titles = [title for title, _ in report.gci]
     assert any(title.startswith("packed bed D/dp = 5.2 study") for title in gci_titles), gci_titles
     # two SPH runs are no study, and without SPH runs there is nothing to draw
-    assert figures.bed_study_convergence(table.iloc[[2, 3, 4, 5]]) is None
-    assert figures.bed_resolution_figure(table[table["backend"] == "fem"]) is None
-    assert "no LBM study of the same spheres" in build._caption(build.BED_STUDY_TITLE, table)
+    assert bed_tables.bed_study_convergence(table.iloc[[2, 3, 4, 5]]) is None
+    assert bed_figures.bed_resolution_figure(table[table["backend"] == "fem"]) is None
+    assert "no LBM study of the same spheres" in build._caption(bed_captions.BED_STUDY_TITLE, table)
 
 
 def test_bed_resolution_study_reads_the_lbm_limit_on_the_same_spheres():
@@ -500,16 +500,16 @@ def test_bed_resolution_study_reads_the_lbm_limit_on_the_same_spheres():
     rows += [_row(BED_STUDY, "lbm", n, permeability=k_lbm * (1 + 3.0 / m**2), lattice_voxels_per_diameter=m)
              for n, m in realised.items()]
     table = pd.DataFrame(rows)
-    lbm = figures.bed_study_lbm(table)
+    lbm = bed_tables.bed_study_lbm(table)
     assert lbm.extrapolated == pytest.approx(k_lbm, rel=1e-9) and lbm.order == pytest.approx(2.0, rel=1e-6)
     finest_sph, finest_lbm = k_fem * (1 + 40.0 / 64**2), k_lbm * (1 + 3.0 / 24.1**2)
-    caption = build._caption(build.BED_STUDY_TITLE, table)
+    caption = build._caption(bed_captions.BED_STUDY_TITLE, table)
     assert f"limit {k_lbm:.4g} m^2" in caption
     assert f"{finest_sph / finest_lbm:.3f} x the LBM's finest and {finest_sph / k_lbm:.3f} x its limit" in caption
     assert f"the finest FEM {k_fem / finest_lbm:.3f} x and {k_fem / k_lbm:.3f} x" in caption
-    assert figures.bed_resolution_figure(table) is not None
+    assert bed_figures.bed_resolution_figure(table) is not None
     # three LBM levels give no least-squares limit, and the caption says so
-    assert figures.bed_study_lbm(table[table["resolution"] != 8]) is None
+    assert bed_tables.bed_study_lbm(table[table["resolution"] != 8]) is None
 
 
 def test_the_backends_are_set_against_the_lbms_band_on_the_packings_they_share():
@@ -518,7 +518,7 @@ def test_the_backends_are_set_against_the_lbms_band_on_the_packings_they_share()
     k_lbm = 2.0e-12
     rows = [_row(QUICK_BED, "lbm", n, permeability=k_lbm * (1 + 4.0 / n**2)) for n in (8, 12, 16, 24)]
     finest = k_lbm * (1 + 4.0 / 24**2)
-    band = figures.lbm_bed_convergence(pd.DataFrame(rows)).iloc[0]["band [%]"] / 100.0
+    band = bed_tables.lbm_bed_convergence(pd.DataFrame(rows)).iloc[0]["band [%]"] / 100.0
     # the FEM unshrunk just inside the band plus its mesh's 2 %, the SPH just outside the band plus 5 %
     k_fem = finest * (1 + FEM_SHRINK_EFFECT) * (1 - band - 0.019)
     rows += [_row(QUICK_BED, "fem", 5, permeability=k_fem),
@@ -527,16 +527,16 @@ def test_the_backends_are_set_against_the_lbms_band_on_the_packings_they_share()
     # the study bed with its LBM but only an unresolved SPH run: no row
     rows += [_row(BED_STUDY, "lbm", n, permeability=k_lbm * (1 + 4.0 / n**2)) for n in (12, 16, 24, 32)]
     rows += [_row(BED_STUDY, "sph", 64, permeability=finest, resolved=False)]
-    shared = figures.bed_backends_on_shared_packings(pd.DataFrame(rows))
+    shared = bed_tables.bed_backends_on_shared_packings(pd.DataFrame(rows))
     assert shared["packing"].tolist() == ["D/dp = 5.2, 2.2 d_p, seed 0"]
     row = shared.iloc[0]
     assert row["k_LBM finest [m^2]"] == pytest.approx(finest)
     assert row["FEM / LBM"] == f"{k_fem / finest:.3f} (5 per d_p)" and row["FEM inside"] == "yes"
     assert row["FEM unshrunk / LBM"] == f"{1 - band - 0.019:.3f}"
     assert row["SPH / LBM"].endswith("(80 across)") and row["SPH inside"] == "no"
-    assert build.BED_SHARED_TITLE in [title for title, _ in build.collect_report(pd.DataFrame(rows), "paper").tables]
+    assert bed_captions.BED_SHARED_TITLE in [title for title, _ in build.collect_report(pd.DataFrame(rows), "paper").tables]
     # three LBM levels are no band to judge against
-    assert figures.bed_backends_on_shared_packings(pd.DataFrame(rows[1:4] + rows[4:7])) is None
+    assert bed_tables.bed_backends_on_shared_packings(pd.DataFrame(rows[1:4] + rows[4:7])) is None
 
 
 def test_figures_mark_unresolved_runs_with_open_markers():
@@ -545,7 +545,7 @@ def test_figures_mark_unresolved_runs_with_open_markers():
     assert figures.resolved_mask(pd.DataFrame({"x": [1.0]})).tolist() == [False]
     fig = figures.Figure()
     ax = fig.add_subplot()
-    figures._points(ax.plot, [1, 2, 3], [1, 2, 3], "o", np.array([True, False, False]), "sph")
+    figures.plot_points(ax.plot, [1, 2, 3], [1, 2, 3], "o", np.array([True, False, False]), "sph")
     lines = {line.get_label(): line for line in ax.get_lines()}
     assert set(lines) == {"sph, resolved", "sph, not resolved"}
     assert lines["sph, not resolved"].get_markerfacecolor() == "none"
@@ -558,9 +558,9 @@ def test_bed_captions_quote_the_numbers_of_the_table_they_describe():
     table = pd.DataFrame([_row(BED_STUDY, "sph", n, permeability=k, d_p_over_h=n / 5.2, resolved=n >= 80)
                           for n, k in ((32.0, 5.6e-12), (80.0, 2.0e-12))]
                          + [_row(BED_STUDY, "fem", 6.0, permeability=1.94e-12)])
-    caption = build._caption(build.BED_STUDY_TITLE, table)
+    caption = build._caption(bed_captions.BED_STUDY_TITLE, table)
     assert "2.89 x at 32 across (d_p = 6.2 h)" in caption and "1.03 x at 80 across (d_p = 15.4 h)" in caption
-    assert "no SPH and FEM runs" in build._caption(build.BED_STUDY_TITLE, table[table["backend"] == "sph"])
+    assert "no SPH and FEM runs" in build._caption(bed_captions.BED_STUDY_TITLE, table[table["backend"] == "sph"])
 
 
 def test_every_run_label_says_whether_it_is_resolved():
@@ -661,15 +661,16 @@ def test_a_claim_across_cases_or_backends_links_the_figure_that_shows_them_all()
     table = pd.DataFrame([_row(BED_STUDY, "sph", 24, permeability=3e-12), _row(BED_STUDY, "fem", 3, permeability=2e-12),
                           _row(QUICK_BED, "lbm", 8, permeability=3e-12), _row(QUICK_BED, "fem", 3, permeability=2e-12),
                           _row(PackedBed(diameter_ratio=10.4), "sph", 32, darcy_r2=0.99)])
-    titles = [build.BED_PERMEABILITY_TITLE, build.BED_DARCY_TITLE, build.BED_STUDY_TITLE, build.FIGURE3_TITLE]
+    titles = [bed_captions.BED_PERMEABILITY_TITLE, bed_captions.BED_DARCY_TITLE, bed_captions.BED_STUDY_TITLE,
+              build.FIGURE3_TITLE]
 
     def claim(quantity, runs):
         return Claim("c", "s", 1.0, 1.0, 0.1, "src", passed=True, quantity=quantity, runs=runs)
 
-    assert build.claim_figure(claim("permeability", (0, 1)), table, titles) == build.BED_STUDY_TITLE
-    assert build.claim_figure(claim("permeability", (2, 3)), table, titles) == build.BED_PERMEABILITY_TITLE
-    assert build.claim_figure(claim("permeability", (0, 2)), table, titles) == build.BED_PERMEABILITY_TITLE
-    assert build.claim_figure(claim("darcy_r2", (4,)), table, titles) == build.BED_DARCY_TITLE
+    assert build.claim_figure(claim("permeability", (0, 1)), table, titles) == bed_captions.BED_STUDY_TITLE
+    assert build.claim_figure(claim("permeability", (2, 3)), table, titles) == bed_captions.BED_PERMEABILITY_TITLE
+    assert build.claim_figure(claim("permeability", (0, 2)), table, titles) == bed_captions.BED_PERMEABILITY_TITLE
+    assert build.claim_figure(claim("darcy_r2", (4,)), table, titles) == bed_captions.BED_DARCY_TITLE
     assert build.claim_figure(claim("darcy_r2", (4,)), table, titles[:1]) is None  # not drawn: no link
     assert build.claim_figure(claim("simulated_time", (4,)), table, titles) is None
     assert build.claim_figure(claim("permeability", ()), table, titles) is None

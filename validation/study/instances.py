@@ -197,7 +197,7 @@ def paper_beds() -> tuple[PackedBed, ...]:
 #: packings give the mean to 1-4 % (its standard error).
 PACKING_ENSEMBLE_SEEDS = (1, 2, 3, 4, 5)
 #: Voxels per d_p of the ensemble's LBM runs: two levels, so that each packing has its own
-#: two-level Richardson value (reports.figures.bed_packing_scatter).
+#: two-level Richardson value (reports.bed_tables.bed_packing_scatter).
 LBM_PACKING_ENSEMBLE_RESOLUTIONS = (8.0, 12.0)
 
 

@@ -151,7 +151,7 @@ def paper_tier() -> list[TierEntry]:
         # (validation.study.instances.LONG_BED_LENGTH; the report's correlation table gives them a block)
         TierEntry(long_beds(), ("lbm",), LBM_LONG_BED_RESOLUTIONS),
         # and on five more packings of each seed ratio, beside the case packing: the packing's scatter
-        # against the LBM's band (reports.figures.bed_packing_scatter)
+        # against the LBM's band (reports.bed_tables.bed_packing_scatter)
         TierEntry(packing_ensemble(), ("lbm",), LBM_PACKING_ENSEMBLE_RESOLUTIONS),
         # and on as many packings of the long beds up to D/dp = 7.5, where the slices' period moves k the most
         # (validation.study.instances.LONG_PACKING_ENSEMBLE_MAX_RATIO)
