@@ -734,5 +734,5 @@ def test_a_row_read_back_from_results_csv_keeps_its_label(tmp_path):
     from validation.tables import read_results, write_results
 
     write_results(pd.DataFrame([_row(QUICK_BED, "sph", 24, permeability=1e-11)]), tmp_path / "r.csv")
-    ((_, row),) = read_results(tmp_path / "r.csv").iterrows()  # the empty bed-file name reads back as NaN
+    ((_, row),) = read_results(tmp_path / "r.csv").iterrows()
     assert figures.row_label(row) == QUICK_BED.label()

@@ -35,3 +35,29 @@ def test_a_table_without_series_has_an_empty_series_file(tmp_path):
     assert series.empty and list(scalars.columns) == list(table.columns)
     main, _, _ = write_results(table, tmp_path / "r.csv")
     assert list(read_results(main).columns) == list(table.columns)
+
+
+def test_a_bed_read_back_is_found_and_judged_as_it_was_written(tmp_path):
+    """A CSV cell cannot tell "" from missing, so a generated bed's empty sphere-file name came back NaN:
+    no run of a bed was found in a table read back, and the bed claims went unevaluated."""
+    from validation.cases import Pipe
+    from validation.claims import select_runs
+    from validation.study.claims import claim_lbm_bed_vs_fem
+    from validation.study.instances import BED_STUDY, QUICK_BED
+
+    def row(case, backend, resolution, **quantities):
+        return {"cache_key": f"{case.cli_name}-{backend}-{resolution}", "case": case.cli_name, "backend": backend,
+                "resolution": float(resolution), "status": "ok",
+                **{f"param_{k}": v for k, v in case.parameters().items()}, **quantities}
+
+    table = pd.DataFrame([row(QUICK_BED, "lbm", 8, permeability=2.6e-12), row(QUICK_BED, "fem", 3, permeability=2.0e-12),
+                          row(BED_STUDY, "lbm", 32, permeability=1.8e-12), row(BED_STUDY, "fem", 6, permeability=1.9e-12),
+                          row(Pipe(), "fem", 8, flow_rate=1e-9)])
+    main, _, _ = write_results(table, tmp_path / "results.csv")
+    back = read_results(main)
+    assert len(select_runs(back, QUICK_BED, "lbm")) == 1 and len(select_runs(back, BED_STUDY, "fem")) == 1
+    # empty where the case has the parameter, missing where it has not (the pipe), as written
+    assert back["param_sphere_centres_csv"].iloc[0] == "" and pd.isna(back["param_sphere_centres_csv"].iloc[4])
+    written, read = claim_lbm_bed_vs_fem(table), claim_lbm_bed_vs_fem(back)
+    assert written.verdict() == "FAIL"  # 2.6 / 2.0 is 30 % off, outside its 17 %: judged, not "not evaluated"
+    assert (read.verdict(), read.measured, read.reference) == (written.verdict(), written.measured, written.reference)

@@ -12,11 +12,14 @@ string, so :func:`write_results` writes three files that round-trip through pand
   (:func:`validation.quantities.data_dictionary`).
 
 :func:`read_results` puts the series back as lists, so ``read_results(write_results(t))``
-gives the table back (numbers as pandas parses them; a flag in a series comes back as 1 or 0).
+gives the table back (numbers as pandas parses them; a flag in a series comes back as 1 or 0;
+an empty text parameter, such as a bed without a sphere file, comes back empty, not NaN, so
+that :func:`validation.claims.select_runs` finds the runs of a case in a table read back).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 
@@ -84,10 +87,31 @@ def _number(value: object) -> object:
     return value
 
 
+def _restore_empty_text(table: pd.DataFrame) -> pd.DataFrame:
+    """Put back the empty strings of the text parameters, which a CSV cell cannot tell from a missing value.
+
+    Only in the rows of the cases that have the parameter: in the others it was missing when written.
+    """
+    from validation.cases import CASES
+
+    if "case" not in table:
+        return table
+    for name, cls in CASES.items():
+        rows = table["case"] == name
+        for field in dataclasses.fields(cls):
+            column = f"param_{field.name}"
+            if field.type in ("str", str) and column in table:
+                blank = rows & table[column].isna()
+                if blank.any():
+                    table[column] = table[column].astype(object)
+                    table.loc[blank, column] = ""
+    return table
+
+
 def read_results(path: str | Path) -> pd.DataFrame:
     """The table :func:`write_results` wrote to ``path``, with its series back as lists."""
     table_path, series_path, _ = _paths(path)
-    table = pd.read_csv(table_path)
+    table = _restore_empty_text(pd.read_csv(table_path))
     if not series_path.exists():
         return table
     series = pd.read_csv(series_path)
