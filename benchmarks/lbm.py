@@ -72,11 +72,11 @@ def bed_box(diameter_ratio, voxels_per_dp):
 
 
 def _time_steps(shape, threads, steps, vectorise=True):
-    from reference.lbm.solver import _make_step
+    from reference.lbm.kernels import make_step
 
     params = {"omega_even": 1.0, "omega_odd": 1.0 / (0.5 + 0.1875 / 0.5)}
     params.update({f"force_{k}": (1e-6 if k == 0 else 0.0) for k in range(3)})
-    step, _ = _make_step(tuple(shape), threads, params, vectorise=vectorise)
+    step, _ = make_step(tuple(shape), threads, params, vectorise=vectorise)
     step.run(2)  # compile and warm up
     start = time.perf_counter()
     step.run(steps)

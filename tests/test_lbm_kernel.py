@@ -22,9 +22,9 @@ def _code(step):
 def test_two_threads_compile_an_openmp_kernel(lbm_available, fixed_loop_sizes):
     # lbmpy's LatticeBoltzmannStep drops optimization={"openmp": n} without a word; the
     # kernel built for two threads must carry the OpenMP loop, the one for one must not
-    from reference.lbm.solver import _make_step
+    from reference.lbm.kernels import make_step
 
-    codes = {n: _code(_make_step((6, 6, 6), n, PARAMS, fixed_loop_sizes)[0]) for n in (1, 2)}
+    codes = {n: _code(make_step((6, 6, 6), n, PARAMS, fixed_loop_sizes)[0]) for n in (1, 2)}
     assert "#pragma omp parallel" in codes[2] and "num_threads(2)" in codes[2]
     assert "#pragma omp" not in codes[1]
 
@@ -32,10 +32,10 @@ def test_two_threads_compile_an_openmp_kernel(lbm_available, fixed_loop_sizes):
 def test_the_kernel_is_vectorised_where_the_cpu_has_vector_instructions(lbm_available):
     from pystencils import Target
 
-    from reference.lbm.solver import _make_step
+    from reference.lbm.kernels import make_step
 
-    vector = _code(_make_step((9, 7, 5), 1, PARAMS)[0])
-    scalar = _code(_make_step((9, 7, 5), 1, PARAMS, vectorise=False)[0])
+    vector = _code(make_step((9, 7, 5), 1, PARAMS)[0])
+    scalar = _code(make_step((9, 7, 5), 1, PARAMS, vectorise=False)[0])
     target = Target.auto_cpu()
     if target.is_vector_cpu():
         assert vector != scalar
@@ -49,13 +49,13 @@ def test_the_kernel_is_vectorised_where_the_cpu_has_vector_instructions(lbm_avai
 @pytest.mark.parametrize("shape", [(13, 7, 9), (31, 17, 5), (8, 8, 8)])
 @pytest.mark.parametrize("fixed_loop_sizes", [True, False])
 def test_vector_code_on_two_threads_gives_the_scalar_pdfs_to_the_bit(lbm_available, shape, fixed_loop_sizes):
-    from reference.lbm.solver import _make_step
+    from reference.lbm.kernels import make_step
 
     rng = np.random.default_rng(sum(shape))
     start = 1e-3 * rng.standard_normal(tuple(n + 2 for n in shape) + (19,))  # ghost layer of one
     pdfs = {}
     for threads, vectorise in [(1, False), (2, True), (1, True)]:
-        step = _make_step(shape, threads, PARAMS, fixed_loop_sizes, vectorise=vectorise)[0]
+        step = make_step(shape, threads, PARAMS, fixed_loop_sizes, vectorise=vectorise)[0]
         name = step.pdf_array_name
         step.data_handling.cpu_arrays[name][...] = start
         step.run(7)  # odd: ends in the other of the two arrays
@@ -68,9 +68,10 @@ def test_vector_code_on_two_threads_gives_the_scalar_pdfs_to_the_bit(lbm_availab
 
 def test_a_bed_on_two_threads_without_the_lateral_copy_is_the_bed_on_one_with_it(lbm_available, monkeypatch):
     # Two threads run the stream-collide and the walls' kernels, and the periodic copy is
-    # skipped across the tube's solid faces (reference.lbm.solver.periodic_axes); none of
+    # skipped across the tube's solid faces (reference.lbm.kernels.periodic_axes); none of
     # it may change a PDF of a fluid cell, so the example bed's permeability, after the
     # same number of Anderson strides, is the same to the bit.
+    import reference.lbm.kernels as kernels
     import reference.lbm.solver as solver
     from reference.lbm import lbm_packed_tube
     from validation.beds.packing import packing_from_csv
@@ -85,7 +86,7 @@ def test_a_bed_on_two_threads_without_the_lateral_copy_is_the_bed_on_one_with_it
     with monkeypatch.context() as patch:
         patch.setattr(solver, "periodic_axes", lambda solid: (True,) * solid.ndim)
         full = bed(1)
-    assert solver.periodic_axes(fast.solid) == (False, False, True)  # the tube's box: along its axis only
+    assert kernels.periodic_axes(fast.solid) == (False, False, True)  # the tube's box: along its axis only
     assert (fast.steps, fast.n_threads, full.n_threads) == (full.steps, 2, 1)
     assert fast.permeability == full.permeability
 
@@ -99,15 +100,15 @@ def test_the_gpu_kernel_is_generated_for_the_solvers_method(lbm_available):
     from lbmpy import LBMOptimisation
     from lbmpy.creationfunctions import create_lb_ast
 
-    from reference.lbm.solver import _kernel_config, _lb_config
+    from reference.lbm.kernels import kernel_config, lb_config
 
-    config, _ = _lb_config(3)
-    gpu = _kernel_config(1, target="gpu")
+    config, _ = lb_config(3)
+    gpu = kernel_config(1, target="gpu")
     assert gpu.get_target() == ps.Target.CUDA
     kernel = create_lb_ast(lbm_config=config, lbm_optimisation=LBMOptimisation(), config=gpu)
     code = kernel.get_c_code()
     assert code.lstrip().startswith("__global__ void")
-    cpu = create_lb_ast(lbm_config=config, lbm_optimisation=LBMOptimisation(), config=_kernel_config(1, False))
+    cpu = create_lb_ast(lbm_config=config, lbm_optimisation=LBMOptimisation(), config=kernel_config(1, False))
     names = {p.name for p in kernel.parameters if p.name in PARAMS}
     assert names == {p.name for p in cpu.parameters if p.name in PARAMS} == set(PARAMS)
 

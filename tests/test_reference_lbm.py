@@ -353,7 +353,7 @@ def test_packed_tube_mean_over_lattice_positions(lbm_available):
 
 def test_an_lbm_run_leaves_the_process_floating_point_alone():
     # pystencils' default -Ofast links crtfastmath.o, which sets flush-to-zero for the whole
-    # process (reference.lbm.solver._compile_without_fast_math); a subnormal must survive
+    # process (reference.lbm.kernels.compile_without_fast_math); a subnormal must survive
     pytest.importorskip("lbmpy")
     from reference.lbm import lbm_plane_channel
 

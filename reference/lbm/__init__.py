@@ -2,6 +2,9 @@
 
 :mod:`reference.lbm.geometry`: solids, voxelisation and link-wall distances (numpy
 only); :mod:`reference.lbm.solver`: :func:`solve_lbm` and :class:`LBMResult`;
+:mod:`reference.lbm.kernels`: lbmpy's step for a box (the stream-collide and walls'
+kernels, their compilation and threads); :mod:`reference.lbm.steady`: the steady-state
+monitor and Anderson mixing;
 :mod:`reference.lbm.cases`: the cases of :mod:`reference.cases` and
 :func:`reference.bed.solve_packed_tube` on the lattice; :mod:`reference.lbm.walls`: the
 walls' kernel on the CPU (lbmpy's links, applied in numba).  lbmpy is imported only

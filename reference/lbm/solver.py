@@ -22,13 +22,12 @@ clang++ at first use and caches them in the user's cache directory; for
 import math
 import shutil
 import time
-import warnings
-from dataclasses import dataclass, field, replace
-from functools import lru_cache
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from .geometry import Solids, count_boundary_links, hydraulic_diameter, link_wall_distances, voxelise
+from .kernels import make_step, periodic_axes, set_boundary
 from .steady import AndersonMixing, SteadyStateMonitor
 
 #: TRT magic parameter Lambda = (1/w_even - 1/2)(1/w_odd - 1/2); 3/16 puts half-way
@@ -296,188 +295,6 @@ def write_voxels_vtk(path, lower, dx, velocity, solid):
                                               "solid": [solid.ravel().astype(np.int8)]}))
 
 
-@lru_cache(maxsize=None)
-def _lb_config(dim):
-    """TRT/Guo configuration with the relaxation rates and the force as symbols, so that
-    they are kernel parameters and one compiled kernel serves every rate and force."""
-    import sympy as sp
-    from lbmpy import ForceModel, LBMConfig, LBStencil, Method, Stencil
-
-    omega_even, omega_odd = sp.symbols("omega_even omega_odd")
-    force = sp.symbols(f"force_0:{dim}")
-    stencil = LBStencil(Stencil.D3Q19 if dim == 3 else Stencil.D2Q9)
-    return LBMConfig(stencil=stencil, method=Method.TRT, relaxation_rates=[omega_even, omega_odd],
-                     force=force, force_model=ForceModel.GUO, compressible=False), omega_even
-
-
-@lru_cache(maxsize=None)
-def _free_size_kernel(dim, n_threads, vectorise=True):
-    """The stream-collide kernel with loop sizes left free: compiled once per (dim,
-    threads) and process for any box (about 1.6x slower than fixed sizes here)."""
-    from lbmpy import LBMOptimisation
-    from lbmpy.creationfunctions import create_lb_function
-
-    config, _ = _lb_config(dim)
-    # the field names LatticeBoltzmannStep gives its PDF arrays (name "lbm")
-    config = replace(config, field_name="lbm_pdfSrc", temporary_field_name="lbm_pdfTmp")
-    return create_lb_function(lbm_config=config, lbm_optimisation=LBMOptimisation(),
-                              config=_kernel_config(n_threads, vectorise))
-
-
-@lru_cache(maxsize=None)
-def _compile_without_fast_math() -> None:
-    """Make pystencils compile its C++ kernels at -O3 instead of its default -Ofast.
-
-    -Ofast implies -ffast-math, and g++ then links crtfastmath.o into each kernel module,
-    whose loading switches the whole process's floating point to flush-to-zero and
-    denormals-are-zero: every FEM, SPH or scipy computation that runs later in the same
-    process (a campaign worker, the test session) computes in another arithmetic. Measured
-    here: after the LBM tests had run, scipy's cKDTree.query_pairs in reference.periodic
-    segfaulted in one pytest session and grew to 24 GB in another. pystencils 2.0 has no
-    setting for the default optimisation level, so its default compiler factory is wrapped
-    (once); the flags are part of pystencils' module cache key, so no -Ofast module is
-    reused. The LBM costs a few per cent of speed for it.
-    """
-    from pystencils.jit.cpu import compiler_info
-
-    default = compiler_info.CompilerInfo.get_default
-    if getattr(default, "without_fast_math", False):
-        return
-
-    def get_default(**kwargs):
-        kwargs.setdefault("optlevel", "3")
-        return default(**kwargs)
-
-    get_default.without_fast_math = True
-    compiler_info.CompilerInfo.get_default = staticmethod(get_default)
-
-
-def _step_class():
-    """lbmpy's LatticeBoltzmannStep without its macroscopic getter and setter kernels.
-
-    This module starts every run from rest at unit density and reads the moments from
-    the PDFs itself (see ``fields`` in :func:`solve_lbm`), so those two kernels, code-
-    generated and compiled for every box shape (about 60 % of the set-up time of a
-    small run here), are not built."""
-    from lbmpy.lbstep import LatticeBoltzmannStep
-
-    _compile_without_fast_math()
-
-    class _Step(LatticeBoltzmannStep):
-        def _compile_macroscopic_setter_and_getter(self):
-            return None, None
-
-        def set_pdf_fields_from_macroscopic_values(self):
-            # equilibrium at rest, rho = 1; zero-centred PDFs store f - w
-            weights = np.array([float(w) for w in self.method.weights])
-            if self.method.conserved_quantity_computation.zero_centered_pdfs:
-                weights[:] = 0.0
-            pdfs = self.data_handling.cpu_arrays[self.pdf_array_name]
-            pdfs[...] = weights
-
-        def post_run(self):
-            # lbmpy's also runs the macroscopic getter; this module reads the PDFs itself,
-            # on the host, after every run: on the GPU target they come back here (and
-            # lbmpy's pre_run sends the host's, written or not, to the device before a run)
-            if self._gpu:
-                self.data_handling.to_cpu(self.pdf_array_name)
-
-    return _Step
-
-
-def _kernel_config(n_threads, vectorise=True, target="cpu"):
-    """pystencils' kernel configuration: the CPU's vector instructions, OpenMP with
-    ``n_threads`` > 1; with ``target="gpu"`` CUDA (``Target.CUDA``, the other arguments
-    unused: pystencils' ``Target.CurrentGPU`` would also take HIP, but asks cupy which,
-    and the kernel is generated before cupy is needed).
-
-    The vector target is the most capable one pystencils finds on this CPU
-    (``Target.auto_cpu``, which reads the instruction sets with py-cpuinfo; none found:
-    scalar C).  Explicit vector code matters for the threads: g++ vectorises the scalar
-    kernel itself, but not inside an OpenMP region, so two threads lost speed (the 15.1
-    bed's box at 24 voxels per d_p, ``benchmarks/lbm.py --bed 15.1 24``: scalar 26.2 MLUPS
-    on one thread, 16.0 on two; vector 26.3 and 44.5; docs/2026-12-17-lbm.md, "Vector
-    code, walls on two threads, a shorter stopping window").  The results are the same to
-    the bit (tests/test_lbm_kernel.py).  The inner loop runs along x, stride one in lbmpy's
-    structure-of-arrays layout (fzyx), which is what ``assume_inner_stride_one`` states.
-
-    OpenMP through ``CreateKernelConfig.cpu.openmp``: lbmpy 2.0's ``LatticeBoltzmannStep``
-    drops an ``optimization={"openmp": n}`` without a word (only the keys of its own list
-    pass), so a kernel built that way runs on one thread whatever was asked (measured: 100 %
-    CPU, not 200 %, with two threads asked, until this was found)."""
-    from pystencils import CreateKernelConfig, Target
-
-    if target == "gpu":
-        return CreateKernelConfig(target=Target.CUDA)
-    kernel_config = CreateKernelConfig()
-    cpu = Target.auto_cpu() if vectorise else Target.GenericCPU
-    if cpu.is_vector_cpu():
-        kernel_config.target = cpu
-        kernel_config.cpu.vectorize.enable = True
-        kernel_config.cpu.vectorize.assume_inner_stride_one = True
-    if n_threads > 1:
-        kernel_config.cpu.openmp.enable = True
-        kernel_config.cpu.openmp.num_threads = int(n_threads)
-    return kernel_config
-
-
-def _set_boundary(step, boundary, mask, n_threads):
-    """Put the walls' kernel on the cells ``mask`` selects, on ``n_threads`` OpenMP threads.
-
-    lbmpy 2.0's ``LatticeBoltzmannStep`` hands its boundary handling ``config.cpu_openmp``,
-    an init-only field of pystencils 2.0's configuration that reads None afterwards, so
-    the walls' kernel (a loop over the boundary links) is built for one thread whatever
-    the step's own kernel has.  On a bed it is as long as the stream-collide kernel (the
-    15.1 bed at 16 voxels per d_p, two threads: 36.8 ms of a 86.4 ms step), so its
-    OpenMP setting is made here, before the kernel is built, through the legacy option
-    that the boundary handling passes on (``cpu_openmp``, deprecated in pystencils 2.0,
-    hence the warning filter)."""
-    handling = step.boundary_handling
-    if not hasattr(handling, "_openmp"):
-        raise RuntimeError("lbmpy's boundary handling has no _openmp setting (lbmpy changed): "
-                           "reference.lbm.solver._set_boundary needs a look")
-    handling._openmp = int(n_threads) if n_threads > 1 else False
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=".*cpu_openmp.*")
-        handling.set_boundary(boundary, mask_callback=mask)
-
-
-def periodic_axes(solid):
-    """Per axis of the box, whether the lattice needs its periodic copy along it.
-
-    The box is periodic along every axis, but along one whose two boundary layers of
-    cells are entirely solid (a tube's box across its axis, with a solid layer each side)
-    no fluid cell reads across the faces, so the copy of the ghost layers there would only
-    move PDFs of solid cells: skipped.  The copies across the faces are strided slabs of
-    all 19 PDFs; on the 15.1 bed at 16 voxels per d_p they took 10.9 ms of a 75 ms step.
-
-    >>> solid = np.zeros((4, 5, 6), dtype=bool); solid[0] = solid[-1] = True
-    >>> periodic_axes(solid)
-    (False, True, True)
-    """
-    solid = np.asarray(solid, dtype=bool)
-    return tuple(not (solid.take(0, axis=a).all() and solid.take(-1, axis=a).all()) for a in range(solid.ndim))
-
-
-def _make_step(shape, n_threads, kernel_params, fixed_loop_sizes=True, vectorise=True, periodicity=True,
-               target="cpu"):
-    LatticeBoltzmannStep = _step_class()
-
-    config, omega_even = _lb_config(len(shape))
-    if fixed_loop_sizes or target == "gpu":
-        # compiled per box shape (C++ compile ~10 s, cached on disk by pystencils; on the
-        # GPU by NVRTC, for which the free-size kernel below is not built)
-        step = LatticeBoltzmannStep(domain_size=tuple(shape), periodicity=periodicity,
-                                    lbm_config=config, config=_kernel_config(n_threads, vectorise, target),
-                                    kernel_params=kernel_params)
-    else:
-        step = LatticeBoltzmannStep(domain_size=tuple(shape), periodicity=periodicity,
-                                    lbm_kernel=_free_size_kernel(len(shape), n_threads, vectorise),
-                                    lbm_config=config, config=_kernel_config(n_threads, vectorise),
-                                    fixed_loop_sizes=False, kernel_params=kernel_params)
-    return step, omega_even
-
-
 @dataclass
 class _History:
     steps: list = field(default_factory=list)
@@ -693,7 +510,7 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
         Cap; :class:`LBMNotSteady` when reached before steady state.
     n_threads : int
         OpenMP threads of the stream-collide and walls' kernels (pystencils
-        ``CreateKernelConfig.cpu.openmp``; :func:`_set_boundary`), and numba threads of
+        ``CreateKernelConfig.cpu.openmp``; :func:`reference.lbm.kernels.set_boundary`), and numba threads of
         the walls in numba (``wall_kernel``, at most NUMBA_NUM_THREADS); default 1, so that
         runs in parallel workers do not oversubscribe the cores (the harness passes the
         run's numba threads).  With the vector code two threads ran the 15.1 bed's box
@@ -847,7 +664,7 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
     kernel_params = {"omega_even": omega_even, "omega_odd": omega_odd}
     for k in range(dim):
         kernel_params[f"force_{k}"] = g_lu if k == flow_axis else 0.0
-    step, omega_symbol = _make_step(shape, n_threads, kernel_params, fixed_loop_sizes,
+    step, omega_symbol = make_step(shape, n_threads, kernel_params, fixed_loop_sizes,
                                     periodicity=periodic_axes(inner_solid), target=target)
 
     from lbmpy.boundaries import NoSlip, NoSlipLinearBouzidi, QuadraticBounceBack
@@ -885,7 +702,7 @@ def solve_lbm(solids, lower, size, voxel_size, *, viscosity=1e-3, density=1e3,
                                f"{ghosted_solid.shape}")
         return ghosted_solid
 
-    _set_boundary(step, boundary, mask, n_threads if target == "cpu" else 1)
+    set_boundary(step, boundary, mask, n_threads if target == "cpu" else 1)
     if target == "cpu" and wall_kernel == "numba" and wall != "quadratic":
         from .walls import use_flat_walls
 

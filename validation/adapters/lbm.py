@@ -71,7 +71,7 @@ def _threads() -> int:
     LBM shares the cores as the SPH does (a campaign gives each of its parallel runs one,
     ``python -m validation run`` one run all of them).  With the kernel's vector code two
     threads run the 15.1 bed's box at 24 voxels per d_p 1.7 x faster than one
-    (reference.lbm.solver._kernel_config); the PDFs are the same to the bit
+    (reference.lbm.kernels.kernel_config); the PDFs are the same to the bit
     (tests/test_lbm_kernel.py), so the thread count is recorded (lbm_threads) but is not
     part of what a result depends on."""
     import numba
