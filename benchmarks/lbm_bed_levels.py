@@ -13,8 +13,8 @@ d_p is estimated at 20.4 GB; raise ``MPBED_MAX_MEMORY_GB`` to allow it), and pri
 level the voxels per d_p the lattice realised, k, steps, mass drift and wall time; then
 :func:`validation.study.claims.lbm_resolution_study` (the claim's own study) over all the
 levels, and over all but the coarsest.  Without ``--results`` every level is run.
-Measured: docs/2026-12-17-lbm.md, "The mixing's image history in single precision" and
-"D/d_p = 15.1 at 32 voxels per d_p".
+Measured: docs/2026-12-17-lbm.md, "The fifth level at D/d_p = 5.8 and 15.1, by a benchmark
+that reruns it".
 """
 
 import argparse

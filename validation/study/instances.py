@@ -146,7 +146,10 @@ LBM_QUICK_BED_RESOLUTION = 8.0
 #: Every seed bed at each: four levels, for the least-squares uncertainty of the claim
 #: lbm-beds-uncertainty (validation.study.claims).  The case packings are 2.2 d_p long, so 15.1 at
 #: 24 per d_p is 7.1 million cells, steady by Anderson mixing in 2625 steps, 12.7 min on two threads
-#: here (docs/2026-12-17-lbm.md, "D/d_p = 15.1 at 24 voxels per d_p", "Four levels per bed").
+#: here (docs/2026-12-17-lbm.md, "D/d_p = 15.1 at 24 voxels per d_p", "Four levels per bed").  A fifth
+#: at 32 brings seven of the eight bands under the claim's 5 % (6.6 stays above), but 15.1 there takes
+#: 18.8 GB and two hours on one core: the tier would pass its 2 hours and a 24 GB machine's two workers
+#: (docs/2026-12-17-lbm.md, "The fifth level at D/d_p = 5.8 and 15.1"; benchmarks/lbm_bed_levels.py).
 LBM_BED_RESOLUTIONS = (8.0, 12.0, 16.0, 24.0)
 #: How much the FEM's 1 % sphere shrink (validation.adapters.fem.FEM_BED_SHRINK) raises a bed's k over
 #: the touching bed's, relative: +11 %, from k at shrinks of 0.5, 1 and 2 % extrapolated to none on the
