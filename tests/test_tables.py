@@ -61,3 +61,18 @@ def test_a_bed_read_back_is_found_and_judged_as_it_was_written(tmp_path):
     written, read = claim_lbm_bed_vs_fem(table), claim_lbm_bed_vs_fem(back)
     assert written.verdict() == "FAIL"  # 2.6 / 2.0 is 30 % off, outside its 17 %: judged, not "not evaluated"
     assert (read.verdict(), read.measured, read.reference) == (written.verdict(), written.measured, written.reference)
+
+
+def test_a_wide_table_reads_back_without_fragmenting(tmp_path):
+    # a paper-tier table has over a hundred series columns; added one at a time, pandas warned
+    # (PerformanceWarning) at every read
+    import warnings
+
+    series = {f"profile_{k}": [[0.0, float(k)], None] for k in range(120)}
+    table = pd.DataFrame({"cache_key": ["a", "b"], "case": ["pipe", "pipe"], "backend": ["fem", "fem"],
+                          "resolution": [4.0, 8.0], "status": ["ok", "ok"], **series})
+    main, _, _ = write_results(table, tmp_path / "results.csv")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        back = read_results(main)
+    assert list(back.columns) == list(table.columns) and back["profile_7"].iloc[0] == [0.0, 7.0]

@@ -117,8 +117,11 @@ def read_results(path: str | Path) -> pd.DataFrame:
     series = pd.read_csv(series_path)
     if series.empty or "cache_key" not in table:
         return table
+    columns = {}
     for column, group in series.groupby("series", sort=False):
         lists = {key: [_number(v) for v in part.sort_values("index")["value"].tolist()]
                  for key, part in group.groupby("cache_key", sort=False)}
-        table[column] = [lists.get(key) for key in table["cache_key"]]
-    return table
+        columns[column] = [lists.get(key) for key in table["cache_key"]]
+    # joined at once: a column added at a time fragments a wide table (pandas warns at ~100)
+    return pd.concat([table.drop(columns=[c for c in columns if c in table]),
+                      pd.DataFrame(columns, index=table.index)], axis=1)
