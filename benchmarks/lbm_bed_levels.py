@@ -11,7 +11,7 @@ it lacks through the campaign and its cache (:func:`validation.campaign.run_camp
 run at a time, since a fine bed can take most of the memory: D/d_p = 15.1 at 32 voxels per
 d_p is estimated at 20.4 GB; raise ``MPBED_MAX_MEMORY_GB`` to allow it), and prints per
 level the voxels per d_p the lattice realised, k, steps, mass drift and wall time; then
-:func:`validation.study.claims.lbm_resolution_study` (the claim's own study) over all the
+:func:`validation.study.claims.lbm_study.lbm_resolution_study` (the claim's own study) over all the
 levels, and over all but the coarsest.  Without ``--results`` every level is run.
 Measured: docs/2026-12-17-lbm.md, "The fifth level at D/d_p = 5.8 and 15.1, by a benchmark
 that reruns it".
@@ -41,7 +41,8 @@ def main():
 
     from validation.campaign import RunSpec, run_campaign
     from validation.claims import select_runs
-    from validation.study.claims import LBM_BED_MAX_UNCERTAINTY, LBM_BED_MIN_LEVELS, lbm_resolution_study
+    from validation.study.claims.beds import LBM_BED_MAX_UNCERTAINTY, LBM_BED_MIN_LEVELS
+    from validation.study.claims.lbm_study import lbm_resolution_study
     from validation.study.instances import paper_bed
     from validation.tables import read_results
 

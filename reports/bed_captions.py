@@ -26,7 +26,7 @@ from reports.bed_tables import (
 )
 from reports.figures import ok_runs
 from validation.adapters.lbm import BED_WALL
-from validation.study.claims import LBM_BED_MAX_UNCERTAINTY
+from validation.study.claims.beds import LBM_BED_MAX_UNCERTAINTY
 from validation.study.instances import FEM_MESH_ERROR, FEM_SHRINK_EFFECT, SPH_BED_STATED_ACCURACY
 
 BED_PERMEABILITY_TITLE = "Packed-bed permeability against D/dp (seed Figs 6-7 redone)"
@@ -162,7 +162,7 @@ BED_CAPTIONS = {
         "value and its GCI are from its three finest runs (Celik et al. 2008); the dense-array benchmark "
         "(benchmarks/sph_dense_array.py) says the SPH drag is recovered once d_p spans ~15 smoothing lengths. "
         "The LBM's limit is Eca & Hoekstra's least squares over its levels and its band that of its finest run "
-        "(validation.study.claims.lbm_resolution_study)."),
+        "(validation.study.claims.lbm_study.lbm_resolution_study)."),
 }
 
 

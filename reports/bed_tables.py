@@ -186,7 +186,7 @@ def lbm_bed_convergence(table: pd.DataFrame) -> pd.DataFrame | None:
 
     One row per seed bed (validation.study.instances.paper_beds) with three LBM runs or more:
     the voxels per d_p the lattice realised, k at each, and
-    :func:`validation.study.claims.lbm_resolution_study` (four or more runs: Eca & Hoekstra's
+    :func:`validation.study.claims.lbm_study.lbm_resolution_study` (four or more runs: Eca & Hoekstra's
     least squares; three: the fine-grid GCI): the fitted order, the extrapolated k, the band
     around the finest run, and the finest over the extrapolated value.  None without such beds.
 
@@ -198,7 +198,7 @@ def lbm_bed_convergence(table: pd.DataFrame) -> pd.DataFrame | None:
     >>> row["method"], round(float(row["order"]), 6), round(float(row["extrapolated [m^2]"]) * 1e12, 9)
     ('least squares', 2.0, 1.0)
     """
-    from validation.study.claims import lbm_resolution_study
+    from validation.study.claims.lbm_study import lbm_resolution_study
     from validation.study.instances import paper_beds
 
     records = []
@@ -227,7 +227,7 @@ def bed_correlations_against_lbm(table: pd.DataFrame) -> pd.DataFrame | None:
     """Which correlations hold for the seed beds within the LBM's own uncertainty.
 
     Per seed bed (validation.study.instances.paper_beds, the case packings) whose LBM
-    resolution study gives a band (:func:`validation.study.claims.lbm_resolution_study`:
+    resolution study gives a band (:func:`validation.study.claims.lbm_study.lbm_resolution_study`:
     four or more levels, Eca & Hoekstra's least squares; three, the fine-grid GCI), each
     correlation's k (Ergun and ``WALL_CORRELATIONS``, at the packing's porosity, from the
     finest run's record) is inside when :math:`|k_{corr} / k_{LBM} - 1|` is at most that
@@ -246,7 +246,7 @@ def bed_correlations_against_lbm(table: pd.DataFrame) -> pd.DataFrame | None:
     >>> verdicts["Ergun"], verdicts["Reichelt"]
     ('fails', 'holds')
     """
-    from validation.study.claims import lbm_resolution_study
+    from validation.study.claims.lbm_study import lbm_resolution_study
     from validation.study.instances import paper_beds
 
     judged: dict[str, list[tuple[float, float, bool]]] = {}
@@ -281,7 +281,7 @@ def bed_backends_on_shared_packings(table: pd.DataFrame) -> pd.DataFrame | None:
     """The FEM and the resolved SPH against the LBM's band, on each packing all of them ran.
 
     One row per bed (the seed beds and the resolution study's, validation.study.instances)
-    with an LBM study of four levels or more (:func:`validation.study.claims.lbm_resolution_study`)
+    with an LBM study of four levels or more (:func:`validation.study.claims.lbm_study.lbm_resolution_study`)
     and an FEM run or a resolved SPH run of the same case.  The LBM's finest k and its band
     (the exact k lies within finest x (1 +- band)), its limit, and over the finest: the finest
     FEM, the FEM without its shrink (over 1 + FEM_SHRINK_EFFECT) and the finest resolved SPH.
@@ -300,7 +300,7 @@ def bed_backends_on_shared_packings(table: pd.DataFrame) -> pd.DataFrame | None:
     ('D/dp = 5.2, 3.25 d_p, seed 0', '0.997', 'yes', '')
     """
     from validation.claims import finest_ok, select_runs
-    from validation.study.claims import lbm_resolution_study
+    from validation.study.claims.lbm_study import lbm_resolution_study
     from validation.study.instances import (
         BED_STUDY,
         FEM_MESH_ERROR,
@@ -442,7 +442,7 @@ def bed_packing_scatter(table: pd.DataFrame, correlation: str = "Reichelt") -> p
     Each packing's limit is its two-level Richardson value
     (:func:`validation.convergence.richardson_extrapolate`, p = PACKING_ENSEMBLE_ORDER) times
     the case packing's ratio of its own least-squares limit (four levels or more,
-    :func:`validation.study.claims.lbm_resolution_study`) to its two-level value, so that the
+    :func:`validation.study.claims.lbm_study.lbm_resolution_study`) to its two-level value, so that the
     case packing keeps its full study and the others share its correction; without such a
     study the two-level values stand alone.  The mean of k_corr / k over the packings is
     given with its standard error, sd / sqrt(n).  ``correlation``: "Ergun" or a name of
@@ -493,7 +493,7 @@ def packing_ensembles(table: pd.DataFrame) -> list[dict[str, Any]]:
     ``bed``, ``packings`` (one row per packing: seed, porosity, k at both levels, the two-level value,
     ``limit`` [m^2] and the correlations' k) and ``limits`` (how the limits were found), as
     :func:`bed_packing_scatter` describes."""
-    from validation.study.claims import lbm_resolution_study
+    from validation.study.claims.lbm_study import lbm_resolution_study
     from validation.study.instances import long_beds, paper_beds
 
     ensembles = []
@@ -553,9 +553,9 @@ def bed_study_runs(table: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame, pd.
 
 def bed_study_lbm(table: pd.DataFrame):
     """The LBM's resolution study of the study bed's 75 spheres, whole
-    (:func:`validation.study.claims.lbm_resolution_study` with four or more levels: Eca &
+    (:func:`validation.study.claims.lbm_study.lbm_resolution_study` with four or more levels: Eca &
     Hoekstra's least squares); None with fewer levels or without an error estimate."""
-    from validation.study.claims import lbm_resolution_study
+    from validation.study.claims.lbm_study import lbm_resolution_study
     from validation.study.instances import BED_STUDY
 
     _, study = lbm_resolution_study(table, BED_STUDY, "permeability", minimum=4)

@@ -11,6 +11,9 @@ import pytest
 from validation.cases import SphereArray
 from validation.claims import Claim, evaluate_claims, judge, observed_order, select_runs
 from validation.study import claims as claims_module
+from validation.study.claims import beds as bed_claims
+from validation.study.claims import lbm_study
+from validation.study.claims import reference_cases as case_claims
 from validation.study.instances import SEED_SPHERE
 
 
@@ -55,14 +58,16 @@ def test_select_runs_matches_all_case_parameters():
 
 def test_fem_sphere_claim_uses_the_finest_successful_run(monkeypatch):
     reference = 2.8419  # K at c = pi/48, docs/reference-facts.md (Zick & Homsy 1982 table)
-    monkeypatch.setattr(claims_module, "reference_values", lambda case: {"K_periodic": reference})
+    from validation import claims as machinery  # finest_claim looks the reference up there
+
+    monkeypatch.setattr(machinery, "reference_values", lambda case: {"K_periodic": reference})
     seed = SEED_SPHERE
     table = pd.DataFrame([
         _row(seed, "fem", 4, K=2.70),
         _row(seed, "fem", 8, K=reference * (1 + 5e-4)),
         _row(seed, "fem", 16, status="error", error="MemoryError"),
     ])
-    claim = claims_module.claim_fem_sphere_drag(table)
+    claim = case_claims.claim_fem_sphere_drag(table)
     assert claim.passed is True
     assert claim.measured == pytest.approx(reference * (1 + 5e-4))
     assert "finest resolution 8" in claim.note
@@ -71,7 +76,7 @@ def test_fem_sphere_claim_uses_the_finest_successful_run(monkeypatch):
 def test_missing_runs_make_claims_not_evaluated_with_the_backend_error():
     seed = SEED_SPHERE
     table = pd.DataFrame([_row(seed, "fem", 8, status="error", error="ImportError: no module reference")])
-    claim = claims_module.claim_fem_sphere_drag(table)
+    claim = case_claims.claim_fem_sphere_drag(table)
     assert claim.passed is None and "ImportError: no module reference" in claim.note
 
 
@@ -91,11 +96,11 @@ def test_sph_order_claim_from_three_resolutions(monkeypatch):
     monkeypatch.setattr(machinery, "reference_values", lambda case: {"K_periodic": 2.0})
     seed = SEED_SPHERE
     table = pd.DataFrame([_row(seed, "sph", n, K=2.0 + 3.0 / n**1.2) for n in (8, 16, 32)])
-    claim = claims_module.claim_sph_sphere_order(table)
+    claim = case_claims.claim_sph_sphere_order(table)
     assert claim.passed is True and claim.measured == pytest.approx(1.2)
     table = pd.DataFrame([_row(seed, "sph", n, K=2.0 + 3.0 / n**0.5) for n in (8, 16, 32)])
-    assert claims_module.claim_sph_sphere_order(table).passed is False
-    assert not math.isnan(claims_module.claim_sph_sphere_order(table).measured)
+    assert case_claims.claim_sph_sphere_order(table).passed is False
+    assert not math.isnan(case_claims.claim_sph_sphere_order(table).measured)
 
 
 def test_paper_claims_extend_the_quick_ones_and_unknown_tier_is_rejected():
@@ -107,13 +112,13 @@ def test_paper_claims_extend_the_quick_ones_and_unknown_tier_is_rejected():
 
 
 def test_zick_homsy_claim_tolerance_is_not_tighter_than_the_table_rounding():
-    claim = claims_module._zick_homsy_claim(0.343, 15.4)  # tabulated to 3 digits
+    claim = case_claims.fem_sphere_array_claim(0.343, 15.4)  # tabulated to 3 digits
     case = SphereArray(solid_fraction=0.343)
     # 0.3 % off the printed value: inside half a unit of its last digit (0.05 / 15.4 = 0.32 %).
     result = claim(pd.DataFrame([_row(case, "fem", 16, K=15.4 * 1.003)]))
     assert result.tolerance == pytest.approx(0.05 / 15.4)
     assert result.passed is True
-    assert claims_module._zick_homsy_claim(0.064, 2.81)(
+    assert case_claims.fem_sphere_array_claim(0.064, 2.81)(
         pd.DataFrame([_row(SphereArray(solid_fraction=0.064), "fem", 16, K=2.81 * 1.003)])).passed is False
 
 
@@ -135,7 +140,7 @@ def test_figure3_claim_says_which_reference_the_sph_drag_follows(follows, expect
         refs = reference_values(case)
         cd = refs[f"drag_coefficient_{follows}"] * 1.03
         rows.append(_row(case, "sph", 32, drag_coefficient=cd, K=cd * re / 24))
-    claim = claims_module.claim_sph_drag_follows_periodic_array(pd.DataFrame(rows))
+    claim = case_claims.claim_sph_drag_follows_periodic_array(pd.DataFrame(rows))
     assert claim.passed is expected, claim.message()
 
 
@@ -143,7 +148,7 @@ def test_sph_against_fem_claim_uses_the_finest_fem_run():
     seed = SphereArray()
     table = pd.DataFrame([_row(seed, "fem", 8, K=2.9), _row(seed, "fem", 20, K=2.8436),
                           _row(seed, "sph", 32, K=2.75)])
-    claim = claims_module.claim_sph_sphere_matches_fem(table)
+    claim = case_claims.claim_sph_sphere_matches_fem(table)
     assert claim.reference == pytest.approx(2.8436) and claim.passed is True
 
 
@@ -155,15 +160,15 @@ def test_bed_sph_against_fem_claim_judges_the_finest_sph_run_and_reports_the_stu
     table = pd.DataFrame([*sph, _row(BED_STUDY, "fem", 3, permeability=1.9e-12),
                           _row(BED_STUDY, "fem", 5, permeability=k_fem),
                           _row(QUICK_BED, "sph", 64, permeability=k_fem)])  # another packing: ignored
-    claim = claims_module.claim_bed_sph_vs_fem(table)
+    claim = bed_claims.claim_bed_sph_vs_fem(table)
     assert claim.reference == pytest.approx(k_fem)
     assert claim.measured == pytest.approx(k_fem * (1 + 40.0 / 48**2))
     assert claim.passed is True
     assert "observed order 2.00" in claim.note and "Richardson 2e-12" in claim.note
     # five times the FEM value at the finest resolution: outside 18 %
     table.loc[3, "permeability"] = 5 * k_fem
-    assert claims_module.claim_bed_sph_vs_fem(table).passed is False
-    assert claims_module.claim_bed_sph_vs_fem(table[table["backend"] == "sph"]).passed is None
+    assert bed_claims.claim_bed_sph_vs_fem(table).passed is False
+    assert bed_claims.claim_bed_sph_vs_fem(table[table["backend"] == "sph"]).passed is None
 
 
 def test_the_study_bed_sph_against_the_lbm_reads_both_finest_runs_and_says_when_the_lbm_does_not_fall():
@@ -173,14 +178,14 @@ def test_the_study_bed_sph_against_the_lbm_reads_both_finest_runs_and_says_when_
     table = pd.DataFrame([_row(BED_STUDY, "sph", 64, permeability=2.4e-12, d_p_over_h=12.3),
                           _row(BED_STUDY, "sph", 80, permeability=1.90e-12, d_p_over_h=15.4), *lbm,
                           _row(QUICK_BED, "lbm", 32, permeability=1.0e-12)])  # another packing: ignored
-    claim = claims_module.claim_bed_sph_vs_lbm(table)
+    claim = bed_claims.claim_bed_sph_vs_lbm(table)
     assert claim.measured == pytest.approx(1.90e-12) and claim.reference == pytest.approx(1.86e-12)
     assert claim.passed is True and "d_p = 15.4 h" in claim.note and "not falling" not in claim.note
     table.loc[1, "permeability"] = 2.03e-12  # the measured 80 across: 9 % above the LBM's finest
-    assert claims_module.claim_bed_sph_vs_lbm(table).passed is False
+    assert bed_claims.claim_bed_sph_vs_lbm(table).passed is False
     table.loc[3, "permeability"] = 1.8e-12  # a series that turns: said
-    assert "not falling" in claims_module.claim_bed_sph_vs_lbm(table).note
-    assert claims_module.claim_bed_sph_vs_lbm(table[table["backend"] == "sph"]).passed is None
+    assert "not falling" in bed_claims.claim_bed_sph_vs_lbm(table).note
+    assert bed_claims.claim_bed_sph_vs_lbm(table[table["backend"] == "sph"]).passed is None
 
 
 def test_the_lbm_against_the_fem_is_judged_on_both_packings_and_waits_for_the_second():
@@ -190,14 +195,14 @@ def test_the_lbm_against_the_fem_is_judged_on_both_packings_and_waits_for_the_se
             _row(QUICK_BED, "fem", 5, permeability=2.1e-12),
             _row(BED_STUDY, "lbm", 16, permeability=1.95e-12), _row(BED_STUDY, "lbm", 24, permeability=1.6e-12),
             _row(BED_STUDY, "fem", 6, permeability=2.0e-12)]
-    claim = claims_module.claim_lbm_bed_vs_fem(pd.DataFrame(rows))
+    claim = bed_claims.claim_lbm_bed_vs_fem(pd.DataFrame(rows))
     # the study bed's finest LBM run is the pair farthest from the FEM: 0.8
     assert claim.measured == pytest.approx(1.6e-12) and claim.reference == pytest.approx(2.0e-12)
     assert claim.passed is False
     assert "the quick packed bed: k_LBM / k_FEM = 0.952" in claim.note and "k_LBM / k_FEM = 0.800" in claim.note
     rows[3]["permeability"] = 1.85e-12
-    assert claims_module.claim_lbm_bed_vs_fem(pd.DataFrame(rows)).passed is True
-    assert claims_module.claim_lbm_bed_vs_fem(pd.DataFrame(rows[:3])).passed is None
+    assert bed_claims.claim_lbm_bed_vs_fem(pd.DataFrame(rows)).passed is True
+    assert bed_claims.claim_lbm_bed_vs_fem(pd.DataFrame(rows[:3])).passed is None
 
 
 def test_bed_ergun_claim_averages_the_large_ratios_and_says_how_resolved_they_are():
@@ -206,13 +211,13 @@ def test_bed_ergun_claim_averages_the_large_ratios_and_says_how_resolved_they_ar
     beds = [b for b in paper_beds() if b.diameter_ratio >= 10.0]
     rows = [_row(b, "sph", 32, permeability=(1.1 + 0.1 * i) * 1e-13, ergun_permeability=1e-13)
             for i, b in enumerate(beds)]
-    claim = claims_module.claim_bed_ergun_large_ratio(pd.DataFrame(rows))
+    claim = bed_claims.claim_bed_ergun_large_ratio(pd.DataFrame(rows))
     assert claim.measured == pytest.approx(1.25) and claim.passed is False  # 1.1 ... 1.4: mean 25 % above
     # d_p / h = 32 / (D/dp) with h = L0 (validation.adapters.sph_bed.BED_SPH_PARAMETERS)
     assert "3.1, 2.8, 2.4, 2.1 smoothing lengths" in claim.note
     rows = [_row(b, "sph", 32, permeability=1.1e-13, ergun_permeability=1e-13) for b in beds]
-    assert claims_module.claim_bed_ergun_large_ratio(pd.DataFrame(rows)).passed is True
-    assert claims_module.claim_bed_ergun_large_ratio(pd.DataFrame(rows[:3])).passed is None
+    assert bed_claims.claim_bed_ergun_large_ratio(pd.DataFrame(rows)).passed is True
+    assert bed_claims.claim_bed_ergun_large_ratio(pd.DataFrame(rows[:3])).passed is None
 
 
 def test_bed_study_uses_one_packing_at_every_resolution():
@@ -231,11 +236,11 @@ def test_a_claim_names_its_quantity_and_the_runs_it_read_failed_ones_included():
     table = pd.DataFrame([_row(SphereArray(solid_fraction=0.2), "fem", 8, K=1.0),  # another case: not read
                           *(_row(SEED_SPHERE, "fem", n, K=2.84) for n in (8, 16)),
                           _row(SEED_SPHERE, "fem", 24, status="error", error="RuntimeError: diverged")])
-    (claim,) = evaluate_claims(table, [claims_module.claim_fem_sphere_drag])
+    (claim,) = evaluate_claims(table, [case_claims.claim_fem_sphere_drag])
     assert claim.quantity == "K" and claim.runs == (1, 2, 3)
-    (vs_fem,) = evaluate_claims(table, [claims_module.claim_sph_sphere_matches_fem])
+    (vs_fem,) = evaluate_claims(table, [case_claims.claim_sph_sphere_matches_fem])
     assert vs_fem.passed is None and vs_fem.runs == (1, 2, 3)  # not evaluated: no sph run, the fem runs it had
-    (duct,) = evaluate_claims(table, [claims_module.claim_fem_duct_flow_rate])
+    (duct,) = evaluate_claims(table, [case_claims.claim_fem_duct_flow_rate])
     assert duct.passed is None and duct.runs == () and duct.quantity == "flow_rate"
 
 
@@ -252,10 +257,10 @@ def test_the_force_independence_claim_fails_when_the_two_forces_disagree():
         return pd.DataFrame([_row(QUICK_BED, "sph", QUICK_BED_RESOLUTION, permeability=9e-12, force_ratio=ratio,
                                   darcy_velocity=[3e-5, 1e-4], all_steady=True, darcy_r2=1.0)])
 
-    tolerance = claims_module.FORCE_INDEPENDENCE_TOLERANCE
-    assert claims_module.claim_bed_force_independence(table(1.0 + 0.5 * tolerance)).passed is True
-    assert claims_module.claim_bed_force_independence(table(1.0 + 2.0 * tolerance)).passed is False
-    assert claims_module.claim_bed_force_independence(pd.DataFrame()).passed is None
+    tolerance = bed_claims.FORCE_INDEPENDENCE_TOLERANCE
+    assert bed_claims.claim_bed_force_independence(table(1.0 + 0.5 * tolerance)).passed is True
+    assert bed_claims.claim_bed_force_independence(table(1.0 + 2.0 * tolerance)).passed is False
+    assert bed_claims.claim_bed_force_independence(pd.DataFrame()).passed is None
 
 
 def test_the_steadiness_claim_names_a_bed_run_that_did_not_settle():
@@ -263,11 +268,11 @@ def test_the_steadiness_claim_names_a_bed_run_that_did_not_settle():
 
     rows = [_row(PackedBed(diameter_ratio=r), "sph", 32, permeability=1e-12, steady_per_velocity=flags)
             for r, flags in ((5.2, [True]), (7.5, [True, False]), (10.4, [True]))]
-    claim = claims_module.claim_beds_steady(pd.DataFrame(rows))
+    claim = bed_claims.claim_beds_steady(pd.DataFrame(rows))
     assert claim.passed is False and claim.measured == pytest.approx(2 / 3)
     assert "D/dp = 7.5 at 32" in claim.note
     rows[1]["steady_per_velocity"] = [True, True]
-    assert claims_module.claim_beds_steady(pd.DataFrame(rows)).passed is True
+    assert bed_claims.claim_beds_steady(pd.DataFrame(rows)).passed is True
 
 
 def test_the_resolved_sweep_claim_reads_only_resolved_sph_runs_beside_a_fem_run():
@@ -278,12 +283,12 @@ def test_the_resolved_sweep_claim_reads_only_resolved_sph_runs_beside_a_fem_run(
             _row(beds[1], "sph", 90, permeability=1.1e-12, resolved=True),
             _row(beds[1], "fem", 3, permeability=1.0e-12),
             _row(beds[2], "sph", 102, permeability=0.9e-12, resolved=True)]  # no FEM there: not read
-    claim = claims_module.claim_beds_resolved_sph_vs_fem(pd.DataFrame(rows))
+    claim = bed_claims.claim_beds_resolved_sph_vs_fem(pd.DataFrame(rows))
     assert claim.passed is True and claim.measured == pytest.approx(1.1)
     rows[1]["permeability"] = 1.3e-12
-    assert claims_module.claim_beds_resolved_sph_vs_fem(pd.DataFrame(rows)).passed is False
+    assert bed_claims.claim_beds_resolved_sph_vs_fem(pd.DataFrame(rows)).passed is False
     rows[1]["resolved"] = False  # the finest run not resolved: nothing to judge
-    assert claims_module.claim_beds_resolved_sph_vs_fem(pd.DataFrame(rows)).passed is None
+    assert bed_claims.claim_beds_resolved_sph_vs_fem(pd.DataFrame(rows)).passed is None
 
 
 def test_the_resolved_sweep_against_the_lbm_reads_its_finest_level_and_says_when_it_does_not_fall():
@@ -294,16 +299,16 @@ def test_the_resolved_sweep_against_the_lbm_reads_its_finest_level_and_says_when
             *(_row(beds[0], "lbm", n, permeability=k) for n, k in ((8, 1.2e-12), (12, 1.1e-12), (16, 1.0e-12))),
             _row(beds[3], "sph", 116, permeability=0.9e-12, resolved=True),
             _row(beds[3], "lbm", 16, permeability=1.0e-12)]  # one LBM level: not read
-    claim = claims_module.claim_beds_resolved_sph_vs_lbm(pd.DataFrame(rows))
+    claim = bed_claims.claim_beds_resolved_sph_vs_lbm(pd.DataFrame(rows))
     assert claim.passed is True and claim.measured == pytest.approx(1.04)
     assert "not falling" not in claim.note
     rows[0]["permeability"] = 1.16e-12  # 16 % above, as measured at D/dp = 5.2
-    assert claims_module.claim_beds_resolved_sph_vs_lbm(pd.DataFrame(rows)).passed is False
+    assert bed_claims.claim_beds_resolved_sph_vs_lbm(pd.DataFrame(rows)).passed is False
     rows[2]["permeability"] = 0.9e-12  # an LBM series that does not fall: said, as its reading then fails
-    assert "not falling with resolution at D/dp = 5.2" in claims_module.claim_beds_resolved_sph_vs_lbm(
+    assert "not falling with resolution at D/dp = 5.2" in bed_claims.claim_beds_resolved_sph_vs_lbm(
         pd.DataFrame(rows)).note
     rows[0]["resolved"] = False
-    assert claims_module.claim_beds_resolved_sph_vs_lbm(pd.DataFrame(rows)).passed is None
+    assert bed_claims.claim_beds_resolved_sph_vs_lbm(pd.DataFrame(rows)).passed is None
 
 
 def _lbm_study(values, resolutions=(8, 12, 16), case=None):
@@ -318,10 +323,10 @@ def test_lbm_table_claim_judges_the_table_against_the_gci_band():
     values = [4.2921 * (1.0 - 0.5 * n**-2) for n in (8, 12, 16)]
     table, case = _lbm_study(values)
     gci = grid_convergence_index([1 / 8, 1 / 12, 1 / 16], values)
-    inside = claims_module.lbm_table_claim(table, "c", "s", case, "K", 4.2921, 0.0)
+    inside = lbm_study.lbm_table_claim(table, "c", "s", case, "K", 4.2921, 0.0)
     assert inside.passed is True and inside.tolerance == pytest.approx(gci)
     # a table value outside that band (the runs converging to 1 % above it) fails
-    outside = claims_module.lbm_table_claim(table, "c", "s", case, "K", 4.2921 / 1.01, 0.0)
+    outside = lbm_study.lbm_table_claim(table, "c", "s", case, "K", 4.2921 / 1.01, 0.0)
     assert outside.passed is False
 
 
@@ -335,26 +340,26 @@ def test_lbm_table_claim_takes_the_least_squares_band_from_four_runs_on():
     values = [4.2921 * (1.0 - 2.0 * n**-2) * (1.0 + e) for n, e in zip(resolutions, scatter)]
     table, case = _lbm_study(values, resolutions)
     study = least_squares_uncertainty([1 / n for n in resolutions], values)
-    inside = claims_module.lbm_table_claim(table, "c", "s", case, "K", 4.2921, 0.0)
+    inside = lbm_study.lbm_table_claim(table, "c", "s", case, "K", 4.2921, 0.0)
     assert inside.passed is True and inside.tolerance == pytest.approx(study.relative_uncertainty)
     assert "least squares over 6 runs" in inside.note
-    assert claims_module.lbm_table_claim(table, "c", "s", case, "K", 4.2921 * 1.02, 0.0).passed is False
+    assert lbm_study.lbm_table_claim(table, "c", "s", case, "K", 4.2921 * 1.02, 0.0).passed is False
     # scatter with no trend (a centred sphere's K from one voxel count to the next): a wide band, failed
     noise, case = _lbm_study([4.25 * (1.0 + 4e-3 * (-1) ** i) for i in range(6)], resolutions)
-    claim = claims_module.lbm_table_claim(noise, "c", "s", case, "K", 4.25, 0.0)
+    claim = lbm_study.lbm_table_claim(noise, "c", "s", case, "K", 4.25, 0.0)
     assert claim.passed is False and "above" in claim.note
 
 
 def test_lbm_table_claim_fails_without_an_error_estimate_and_on_a_wide_band():
     oscillating, case = _lbm_study([4.0, 4.3, 4.25])
-    claim = claims_module.lbm_table_claim(oscillating, "c", "s", case, "K", 4.25, 0.0)
+    claim = lbm_study.lbm_table_claim(oscillating, "c", "s", case, "K", 4.25, 0.0)
     assert claim.passed is False and "no error estimate" in claim.note
     # converging slowly (first order, 20 % off at 8): a GCI above the cap fails, whatever the table says
     slow, case = _lbm_study([4.0 * (1.0 - 1.6 / n) for n in (8, 12, 16)])
-    claim = claims_module.lbm_table_claim(slow, "c", "s", case, "K", 4.0 * (1 - 1.6 / 16), 0.0)
+    claim = lbm_study.lbm_table_claim(slow, "c", "s", case, "K", 4.0 * (1 - 1.6 / 16), 0.0)
     assert claim.passed is False and "above" in claim.note
     two, case = _lbm_study([4.0, 4.1], resolutions=(8, 12))
-    assert claims_module.lbm_table_claim(two, "c", "s", case, "K", 4.1, 0.0).passed is None
+    assert lbm_study.lbm_table_claim(two, "c", "s", case, "K", 4.1, 0.0).passed is None
 
 
 def _lbm_bed_rows(levels=(8, 12, 16, 24), slow_ratio=None):
@@ -371,14 +376,14 @@ def _lbm_bed_rows(levels=(8, 12, 16, 24), slow_ratio=None):
 
 
 def test_lbm_beds_uncertainty_passes_when_every_bed_is_bounded_and_names_the_one_that_is_not():
-    claim = claims_module.claim_lbm_beds_uncertainty(pd.DataFrame(_lbm_bed_rows()))
+    claim = bed_claims.claim_lbm_beds_uncertainty(pd.DataFrame(_lbm_bed_rows()))
     assert claim.passed is True and claim.measured == 1.0
     assert "D/dp = 15.1: 0.0" in claim.note and "p 2.00" in claim.note
     # one bed converging at first order (8 % above its limit at 24 voxels): its band is wide, the claim fails
-    claim = claims_module.claim_lbm_beds_uncertainty(pd.DataFrame(_lbm_bed_rows(slow_ratio=10.4)))
+    claim = bed_claims.claim_lbm_beds_uncertainty(pd.DataFrame(_lbm_bed_rows(slow_ratio=10.4)))
     assert claim.passed is False and claim.measured == pytest.approx(7 / 8)
     band = float(claim.note.split("D/dp = 10.4: ")[1].split(" ")[0])
-    assert band > claims_module.LBM_BED_MAX_UNCERTAINTY
+    assert band > bed_claims.LBM_BED_MAX_UNCERTAINTY
 
 
 def test_lbm_beds_uncertainty_fails_on_the_measured_15_1_series_and_waits_for_four_levels():
@@ -393,11 +398,11 @@ def test_lbm_beds_uncertainty_fails_on_the_measured_15_1_series_and_waits_for_fo
         if row["param_diameter_ratio"] == 15.1:
             n = int(row["resolution"])
             row.update(permeability=measured[n], lattice_voxels_per_diameter=voxels[n])
-    claim = claims_module.claim_lbm_beds_uncertainty(pd.DataFrame(rows))
+    claim = bed_claims.claim_lbm_beds_uncertainty(pd.DataFrame(rows))
     assert claim.passed is False and claim.measured == pytest.approx(7 / 8)
     three = [r for r in _lbm_bed_rows() if not (r["param_diameter_ratio"] == paper_beds()[2].diameter_ratio
                                                  and r["resolution"] == 24)]
-    claim = claims_module.claim_lbm_beds_uncertainty(pd.DataFrame(three))
+    claim = bed_claims.claim_lbm_beds_uncertainty(pd.DataFrame(three))
     assert claim.passed is None and "fewer than 4 successful LBM levels at D/dp = 6.6" in claim.note
 
 

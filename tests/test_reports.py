@@ -14,6 +14,7 @@ from reports import bed_captions, bed_figures, bed_tables, build, figures, pdf, 
 from reports.document import FigureBlock, Inline, Link, Section, TableBlock, anchor, links, outline
 from validation.cases import CylinderArray, PlanePoiseuille, SphereArray
 from validation.study import claims as claims_module
+from validation.study.claims import reference_cases as case_claims
 
 K_SEED = 2.8419  # K at c = pi/48 (docs/reference-facts.md); only used to make a synthetic table here
 
@@ -38,7 +39,7 @@ def references(monkeypatch):
 
     from validation import claims as machinery
 
-    monkeypatch.setattr(claims_module, "reference_values", values)
+    monkeypatch.setattr(case_claims, "reference_values", values)
     monkeypatch.setattr(machinery, "reference_values", values)
     monkeypatch.setattr(figures, "reference_values", values)
 

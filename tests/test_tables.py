@@ -42,7 +42,7 @@ def test_a_bed_read_back_is_found_and_judged_as_it_was_written(tmp_path):
     no run of a bed was found in a table read back, and the bed claims went unevaluated."""
     from validation.cases import Pipe
     from validation.claims import select_runs
-    from validation.study.claims import claim_lbm_bed_vs_fem
+    from validation.study.claims.beds import claim_lbm_bed_vs_fem
     from validation.study.instances import BED_STUDY, QUICK_BED
 
     def row(case, backend, resolution, **quantities):

@@ -34,8 +34,8 @@ from validation.cases import Case
 from validation.convergence import fit_order_loglog, spacing_from_counts
 from validation.references import reference_values
 
-__all__ = ["Claim", "convergence_claim", "evaluate_claims", "finest_claim", "finest_ok", "judge", "missing",
-           "observed_order", "run_labels", "select_runs", "why_missing"]
+__all__ = ["Claim", "convergence_claim", "evaluate_claims", "finest_claim", "finest_ok", "half_unit_of_last_digit",
+           "judge", "missing", "observed_order", "run_labels", "select_runs", "why_missing"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -207,3 +207,18 @@ def evaluate_claims(table: pd.DataFrame, claims: Sequence[Callable[[pd.DataFrame
             results.append(Claim(claim.__name__, claim.__doc__ or claim.__name__, None, None, float("nan"),
                                  "", passed=None, note=f"evaluation failed: {type(error).__name__}: {error}"))
     return results
+
+
+def half_unit_of_last_digit(value: float) -> float:
+    """Half a unit in the last printed digit of a tabulated value: the table's rounding, absolute.
+
+    A tolerance against a published table can be no tighter than this. The digits are those
+    of ``repr(float(value))``, which drops trailing zeros (2.810 is read as 2.81), so the
+    bound is conservative for a table printed with them.
+
+    >>> half_unit_of_last_digit(15.4), half_unit_of_last_digit(2.81)
+    (0.05, 0.005)
+    """
+    text = repr(float(value))
+    decimals = len(text.split(".")[1]) if "." in text and "e" not in text else 0
+    return 0.5 * 10.0**-decimals

@@ -123,7 +123,7 @@ STEADY_CHANNEL = PlanePoiseuille(time=5.0)
 LBM_SPHERE_RESOLUTIONS = (8.0, 12.0, 16.0)
 #: Voxels per diameter of the LBM studies against Zick & Homsy and Sangani & Acrivos, by solid
 #: fraction: five or six levels each, for the least-squares uncertainty of
-#: validation.study.claims.lbm_table_claim (the drag of each level the mean over
+#: validation.study.claims.lbm_study.lbm_table_claim (the drag of each level the mean over
 #: validation.adapters.lbm.ARRAY_LATTICE_POSITIONS places on the lattice).  Dense arrays finer,
 #: because their gaps are narrow (a sphere array at c = 0.45 has a gap of 0.05 d, under one voxel
 #: at 16 per diameter: K -4.4 % there, -1.1 % at 32) and their cells small (c = 0.45 at 32: 34^3
@@ -144,7 +144,7 @@ LBM_CYLINDER_FRACTIONS = tuple(c for fractions, _ in LBM_CYLINDER_STUDIES for c 
 LBM_CHANNEL_RESOLUTIONS = (8.0, 16.0, 32.0)
 LBM_QUICK_BED_RESOLUTION = 8.0
 #: Every seed bed at each: four levels, for the least-squares uncertainty of the claim
-#: lbm-beds-uncertainty (validation.study.claims).  The case packings are 2.2 d_p long, so 15.1 at
+#: lbm-beds-uncertainty (validation.study.claims.beds).  The case packings are 2.2 d_p long, so 15.1 at
 #: 24 per d_p is 7.1 million cells, steady by Anderson mixing in 2625 steps, 12.7 min on two threads
 #: here (docs/2026-12-17-lbm.md, "D/d_p = 15.1 at 24 voxels per d_p", "Four levels per bed").  A fifth
 #: at 32 brings seven of the eight bands under the claim's 5 % (6.6 stays above), but 15.1 there takes

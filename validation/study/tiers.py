@@ -132,17 +132,17 @@ def paper_tier() -> list[TierEntry]:
         # force each, for the observed order and GCI per bed (validation.study.instances.sph_bed_sweep_resolutions).
         *(TierEntry((bed,), ("sph",), sph_bed_sweep_resolutions(bed)) for bed in paper_beds()),
         # The resolution study of the SPH bed permeability on one packing, with the FEM on
-        # the same packing (validation.study.claims.claim_bed_sph_vs_fem).
+        # the same packing (validation.study.claims.beds.claim_bed_sph_vs_fem).
         TierEntry((BED_STUDY,), ("sph",), BED_STUDY_RESOLUTIONS),
         TierEntry((BED_STUDY,), ("fem",), BED_STUDY_FEM_RESOLUTIONS),
         # and the LBM on the same 75 spheres, whole: the reference without the FEM's shrink
-        # (validation.study.claims.claim_bed_sph_vs_lbm, claim_lbm_bed_vs_fem)
+        # (validation.study.claims.beds: claim_bed_sph_vs_lbm, claim_lbm_bed_vs_fem)
         TierEntry((BED_STUDY,), ("lbm",), BED_STUDY_LBM_RESOLUTIONS),
         # The lattice Boltzmann on Zick & Homsy's table and on every seed bed (the FEM's
         # packing, spheres not shrunk), with the quick bed beside the FEM's 3-5 per d_p.
         *(TierEntry(tuple(SphereArray(solid_fraction=c) for c in fractions), ("lbm",), resolutions)
           for fractions, resolutions in LBM_SPHERE_STUDIES),
-        # and on Sangani & Acrivos' square cylinder arrays (validation.study.claims.lbm_table_claim)
+        # and on Sangani & Acrivos' square cylinder arrays (validation.study.claims.lbm_study.lbm_table_claim)
         *(TierEntry(tuple(CylinderArray(solid_fraction=c) for c in fractions), ("lbm",), resolutions)
           for fractions, resolutions in LBM_CYLINDER_STUDIES),
         TierEntry((QUICK_BED,), ("lbm",), LBM_BED_RESOLUTIONS),

@@ -1,250 +1,41 @@
-"""The study's claims: what the suite asserts about the seed's cases, one function each.
+"""The claims on the micro-packed beds: the packings, the steady state, and the backends on them.
 
-Each function reads the campaign table and returns a :class:`validation.claims.Claim`
-(the machinery is in :mod:`validation.claims`); :func:`claims_for_tier` lists the claims
-each tier's campaign is meant to evaluate. The cases they read are the named instances of
-:mod:`validation.study.instances`, the same objects the tiers run.
+The SPH's bed runs (``validation.adapters.sph_bed``) are judged for linearity in the force,
+steadiness and the seed's Ergun reading at its own resolution; the SPH, the FEM and the LBM
+against each other on the same packings (the quick bed, the 75 spheres of the resolution
+study :data:`validation.study.instances.BED_STUDY`, the seed's eight ratios); and the LBM's
+own resolution study bounds each seed bed's permeability (claim lbm-beds-uncertainty).
 """
 
 from __future__ import annotations
 
-import dataclasses
 import math
-from collections.abc import Callable
 
 import numpy as np
 import pandas as pd
 
 from validation.adapters.sph_bed import BED_SPH_PARAMETERS, STEADY_TOLERANCE
 from validation.beds.porosity import mean_porosity_benyahia_oneil, mean_porosity_dixon, mean_porosity_foumeny
-from validation.cases import Case, CylinderArray, Pipe, PlanePoiseuille, RectangularDuct, SphereArray, TaylorGreen
-from validation.claims import (
-    Claim,
-    convergence_claim,
-    finest_claim,
-    finest_ok,
-    judge,
-    missing,
-    run_labels,
-    select_runs,
-    why_missing,
-)
-from validation.convergence import (
-    convergence_study,
-    grid_convergence_index,
-    least_squares_uncertainty,
-    spacing_from_counts,
-)
-from validation.references import reference_values
+from validation.claims import Claim, finest_ok, judge, missing, run_labels, select_runs, why_missing
+from validation.convergence import convergence_study, spacing_from_counts
+from validation.study.claims.lbm_study import LBM_NOTE, lbm_resolution_study
 from validation.study.instances import (
     BED_STUDY,
-    CYLINDER_FRACTIONS,
     FEM_MESH_ERROR,
     FEM_SHRINK_EFFECT,
-    LBM_CYLINDER_FRACTIONS,
     LINEARITY_BED,
-    PAPER_CYLINDER_FRACTIONS,
-    PAPER_SPHERE_FRACTIONS,
     QUICK_BED,
     QUICK_BED_RESOLUTION,
     SEED_BED_RESOLUTION,
-    SEED_SPH_RESOLUTION,
-    SEED_SPHERE,
     SPH_BED_STATED_ACCURACY,
-    STEADY_CHANNEL,
     paper_beds,
 )
 
-__all__ = ["CLAIMS", "LBM_BED_MAX_UNCERTAINTY", "PAPER_BED_CLAIMS", "LBMStudy", "claims_for_tier", "lbm_resolution_study",
-           "paper_claims"]
+__all__ = ["claim_bed_ergun_large_ratio", "claim_bed_force_independence", "claim_bed_porosity", "claim_bed_sph_vs_fem",
+           "claim_bed_sph_vs_lbm", "claim_beds_resolved_sph_vs_fem", "claim_beds_resolved_sph_vs_lbm",
+           "claim_beds_steady", "claim_lbm_bed_vs_fem", "claim_lbm_beds_uncertainty", "FORCE_INDEPENDENCE_TOLERANCE",
+           "LBM_BED_MAX_UNCERTAINTY", "LBM_BED_MIN_LEVELS"]
 
-
-def claim_fem_sphere_drag(table: pd.DataFrame) -> Claim:
-    return finest_claim(
-        table, "fem-sphere-array-K",
-        "FEM drag K of a sphere in the seed's periodic cell (c = pi/48) matches the periodic-array value",
-        SEED_SPHERE, "fem", "K", "K_periodic", 1e-3,
-        "docs/targets.md: FEM converged to about 0.1 % (0.06 % measured at 20 elements across); "
-        "docs/reference-facts.md: the series is good to ~0.1 % at c <= 0.125")
-
-
-def _at_resolution(rows: pd.DataFrame, resolution: float) -> pd.DataFrame:
-    """The rows of ``rows`` at ``resolution`` (to round-off)."""
-    return rows[np.isclose(rows["resolution"].astype(float), resolution)] if not rows.empty else rows
-
-
-def claim_sph_sphere_drag(table: pd.DataFrame) -> Claim:
-    name = "sph-sphere-array-K"
-    statement = "SPH drag K at the seed's resolution (L0 = 6.25 um) matches the periodic-array value"
-    tolerance, source = 0.05, "seed (Navvab Kashani et al.), Fig. 3: SPH within about 5 % of its reference"
-    reference = reference_values(SEED_SPHERE).get("K_periodic")
-    rows = _at_resolution(select_runs(table, SEED_SPHERE, "sph"), SEED_SPH_RESOLUTION)
-    ok = rows[rows["status"] == "ok"] if not rows.empty else rows
-    read = {"quantity": "K", "runs": run_labels(rows)}
-    if ok.empty or "K" not in ok:
-        return missing(name, statement, tolerance, source, why_missing(rows, "sph", "the seed sphere cell"), **read)
-    return judge(name, statement, float(ok.iloc[-1]["K"]), reference, tolerance, source, **read)
-
-
-def claim_sph_sphere_matches_fem(table: pd.DataFrame) -> Claim:
-    name = "sph-sphere-array-K-vs-fem"
-    statement = "SPH drag K at the seed's resolution lies within 5 % of the FEM value in the same cell"
-    tolerance, source = 0.05, "seed (Navvab Kashani et al.), Fig. 3: SPH within about 5 % of its reference"
-    rows = _at_resolution(select_runs(table, SEED_SPHERE, "sph"), SEED_SPH_RESOLUTION)
-    ok = rows[rows["status"] == "ok"] if not rows.empty else rows
-    fem_rows, fem = finest_ok(table, SEED_SPHERE, "fem", "K")
-    read = {"quantity": "K", "runs": run_labels(rows, fem_rows)}
-    if ok.empty or "K" not in ok or fem is None:
-        return missing(name, statement, tolerance, source,
-                        why_missing(rows if fem is not None else fem_rows,
-                                     "sph" if fem is not None else "fem", "the seed sphere cell"), **read)
-    return judge(name, statement, float(ok.iloc[-1]["K"]), float(fem["K"]), tolerance, source,
-                  note=f"FEM at resolution {fem['resolution']:g}", **read)
-
-
-def claim_sph_drag_follows_periodic_array(table: pd.DataFrame) -> Claim:
-    """Which reference the SPH C_d of the seed's Figure 3 follows: the periodic array or Clift."""
-    name = "sph-drag-follows-periodic-array"
-    statement = ("Over the seed's Re sweep the SPH C_d of the periodic cell is closer to the periodic-array value "
-                 "than to Clift's isolated-sphere correlation (docs/reference-facts.md: the seed's comparison mixes them)")
-    source = "the measured ratio of the mean relative distances to Clift and to the periodic array must exceed 1"
-    rows = table[(table["backend"] == "sph") & (table["case"] == "sphere-array") & (table["status"] == "ok")] \
-        if not table.empty and "case" in table else table
-    if rows.empty or "drag_coefficient" not in rows:
-        return missing(name, statement, 0.0, source, "no successful sph sphere-array run", "at_least",
-                       quantity="drag_coefficient")
-    rows = _at_resolution(rows, SEED_SPH_RESOLUTION)
-    read = {"quantity": "drag_coefficient", "runs": run_labels(rows)}
-    to_periodic, to_clift = [], []
-    for _, row in rows.iterrows():
-        case = SphereArray(solid_fraction=float(row["param_solid_fraction"]), re=float(row["param_re"]))
-        refs = reference_values(case)
-        cd = float(row["drag_coefficient"])
-        to_periodic.append(abs(cd / refs["drag_coefficient_periodic"] - 1))
-        to_clift.append(abs(cd / refs["drag_coefficient_clift"] - 1))
-    if not to_periodic:
-        return missing(name, statement, 0.0, source, "no sph sphere-array run at the seed's resolution", "at_least",
-                       **read)
-    ratio = float(np.mean(to_clift) / max(np.mean(to_periodic), 1e-300))
-    return judge(name, statement, ratio, 1.0, 0.0, source, "at_least",
-                  note=f"{len(to_periodic)} Re values; mean distance to the periodic array "
-                       f"{np.mean(to_periodic):.3g}, to Clift {np.mean(to_clift):.3g}", **read)
-
-
-def claim_sph_sphere_order(table: pd.DataFrame) -> Claim:
-    return convergence_claim(
-        table, "sph-sphere-array-order", "SPH drag K converges to the periodic-array value at order >= 1",
-        SEED_SPHERE, "sph", "K", "K_periodic", 1.0, 0.0,
-        "docs/targets.md: first order, the least the suite requires of a consistent scheme")
-
-
-def claim_sph_poiseuille_order(table: pd.DataFrame) -> Claim:
-    return convergence_claim(
-        table, "sph-plane-poiseuille-order", "SPH start-up Poiseuille flow rate converges to the Morris series at order >= 1",
-        PlanePoiseuille(), "sph", "flow_rate", "flow_rate", 1.0, 0.0,
-        "docs/targets.md: first order, the least the suite requires of a consistent scheme")
-
-
-_FEM_CHANNEL_TOLERANCE = (1e-3, "docs/targets.md: FEM converged to about 0.1 % (duct, pipe within 1.1e-4 at 4)")
-
-
-def claim_fem_poiseuille_flow_rate(table: pd.DataFrame) -> Claim:
-    return finest_claim(table, "fem-plane-poiseuille-flow-rate",
-                         "FEM flow rate of plane Poiseuille flow matches the analytic value",
-                         PlanePoiseuille(), "fem", "flow_rate", "flow_rate", *_FEM_CHANNEL_TOLERANCE)
-
-
-def claim_fem_duct_flow_rate(table: pd.DataFrame) -> Claim:
-    return finest_claim(table, "fem-duct-flow-rate",
-                         "FEM flow rate of the rectangular duct matches White's series (eq. 3-48)",
-                         RectangularDuct(), "fem", "flow_rate", "flow_rate", *_FEM_CHANNEL_TOLERANCE)
-
-
-def claim_fem_pipe_flow_rate(table: pd.DataFrame) -> Claim:
-    return finest_claim(table, "fem-pipe-flow-rate", "FEM flow rate of the pipe matches Hagen-Poiseuille",
-                         Pipe(), "fem", "flow_rate", "flow_rate", *_FEM_CHANNEL_TOLERANCE)
-
-
-
-def _cylinder_claim(solid_fraction: float) -> Callable[[pd.DataFrame], Claim]:
-    def claim(table: pd.DataFrame) -> Claim:
-        return finest_claim(
-            table, f"fem-cylinder-array-c{solid_fraction:g}",
-            f"FEM drag F/(mu U) of a square array of cylinders at c = {solid_fraction:g} matches Sangani & Acrivos",
-            CylinderArray(solid_fraction=solid_fraction), "fem", "F_over_mu_U", "F_over_mu_U",
-            2e-3, "docs/targets.md: FEM within 0.2 % of Sangani & Acrivos' (1982) table (0.02 % measured at 32)")
-
-    claim.__name__ = f"claim_fem_cylinder_array_c{solid_fraction:g}"
-    return claim
-
-
-def _taylor_green_errors(table: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
-    rows = select_runs(table, TaylorGreen(), "sph")
-    ok = rows[rows["status"] == "ok"] if not rows.empty else rows
-    if not ok.empty and "decay_rate" in ok:
-        ok = ok[ok["decay_rate"].notna()].sort_values("resolution")
-    return rows, ok
-
-
-def claim_sph_taylor_green_stable(table: pd.DataFrame) -> Claim:
-    name = "sph-taylor-green-stable"
-    statement = "SPH (shifting, non-negative pressure) runs the Taylor-Green vortex to t = 2 without blowing up"
-    source = ("docs/targets.md: stable to t = 2 (PySPH 1.0b2's ISPH without shifting blew up at t = 0.65, "
-              "nx = 50); the time reached must be the end time to one time step")
-    rows, ok = _taylor_green_errors(table)
-    read = {"quantity": "simulated_time", "runs": run_labels(rows)}
-    if ok.empty:
-        return missing(name, statement, 0.0, source, why_missing(rows, "sph", "taylor-green"), **read)
-    best = ok.iloc[-1]
-    error = float(best["decay_rate"] / best["decay_rate_exact"] - 1.0)
-    return judge(name, statement, float(best["simulated_time"]), TaylorGreen().end_time,
-                  float(best["time_step"]) / TaylorGreen().end_time, source, **read,
-                  note=f"nx = {best['resolution']:g}; decay-rate error {error:+.1%} (not part of this claim: "
-                       f"see sph-taylor-green-decay-rate in the paper tier)")
-
-
-def claim_sph_taylor_green_decay(table: pd.DataFrame) -> Claim:
-    name = "sph-taylor-green-decay-rate"
-    statement = "SPH decays the Taylor-Green vortex at the exact rate -8 pi^2 / Re"
-    tolerance = 0.05
-    source = "docs/targets.md: 5 % on the decay rate at nx = 100 (the seed's Fig. 3 accuracy)"
-    rows, ok = _taylor_green_errors(table)
-    read = {"quantity": "decay_rate", "runs": run_labels(rows)}
-    if ok.empty:
-        return missing(name, statement, tolerance, source, why_missing(rows, "sph", "taylor-green"), **read)
-    best = ok.iloc[-1]
-    return judge(name, statement, float(best["decay_rate"]), float(best["decay_rate_exact"]), tolerance,
-                  source, note=f"nx = {best['resolution']:g}, t = {best['simulated_time']:.3g}", **read)
-
-
-def claim_sph_taylor_green_refines(table: pd.DataFrame) -> Claim:
-    name = "sph-taylor-green-error-falls"
-    statement = "The SPH Taylor-Green decay-rate error falls as the resolution doubles"
-    source = "a consistent discretisation: its error must fall under refinement"
-    rows, ok = _taylor_green_errors(table)
-    read = {"quantity": "decay_rate", "runs": run_labels(rows)}
-    if len(ok) < 2:
-        return missing(name, statement, 0.0, source,
-                        why_missing(rows, "sph", "taylor-green at two or more resolutions"), "at_least", **read)
-    err = (ok["decay_rate"] / ok["decay_rate_exact"] - 1.0).abs().to_numpy()
-    ratio = float(err[-2] / err[-1]) if err[-1] > 0 else float("inf")
-    return judge(name, statement, ratio, 1.0, 0.0, source, "at_least",
-                  note=f"error ratio coarse/fine at nx = {', '.join(f'{r:g}' for r in ok['resolution'])}: "
-                       f"{', '.join(f'{e:.3g}' for e in err)}", **read)
-
-
-CLAIMS: list[Callable[[pd.DataFrame], Claim]] = [
-    claim_fem_sphere_drag,
-    claim_sph_taylor_green_stable,
-    *(_cylinder_claim(c) for c in CYLINDER_FRACTIONS),
-    claim_fem_poiseuille_flow_rate,
-    claim_fem_duct_flow_rate,
-    claim_fem_pipe_flow_rate,
-    claim_sph_poiseuille_order,
-]
-
-
-# --- Micro-packed beds (validation.adapters.sph_bed) -----------------------------------------
 
 def _bed_rows(table: pd.DataFrame, cases, resolution: float | None) -> tuple[pd.DataFrame, pd.DataFrame]:
     """(all rows, successful rows) of the SPH runs of ``cases`` (at ``resolution`` if given)."""
@@ -457,7 +248,6 @@ def claim_beds_resolved_sph_vs_fem(table: pd.DataFrame) -> Claim:
     return judge(name, statement, worst[1], 1.0, tolerance, source, note=note, **read)
 
 
-
 def claim_beds_resolved_sph_vs_lbm(table: pd.DataFrame) -> Claim:
     """The resolved SPH sweep against the LBM on the same packings, wherever both exist.
 
@@ -507,29 +297,6 @@ def claim_beds_resolved_sph_vs_lbm(table: pd.DataFrame) -> Claim:
     return judge(name, statement, worst[1], 1.0, tolerance, source, note=note, **read)
 
 
-# --- Lattice Boltzmann (validation.adapters.lbm) -----------------------------------------
-
-_LBM_NOTE = "docs/2026-12-17-lbm.md"
-
-
-def claim_lbm_sphere_drag(table: pd.DataFrame) -> Claim:
-    return finest_claim(
-        table, "lbm-sphere-array-K",
-        "LBM drag K of a sphere in the seed's periodic cell (c = pi/48) matches the periodic-array value",
-        SEED_SPHERE, "lbm", "K", "K_periodic", 1e-2,
-        f"{_LBM_NOTE}: Bouzidi walls, the mean over 4 lattice positions, K -3.5 / -1.5 / -0.8 % at 8 / 12 / 16 "
-        "voxels per diameter (monotonic)")
-
-
-def claim_lbm_poiseuille_order(table: pd.DataFrame) -> Claim:
-    return convergence_claim(
-        table, "lbm-plane-poiseuille-order",
-        "LBM steady plane-Poiseuille flow rate converges at second order",
-        STEADY_CHANNEL, "lbm", "flow_rate", "flow_rate", 2.0, 0.2,
-        f"{_LBM_NOTE}: half-way walls hold the parabola at the nodes, the flow rate errs by 1/(2 n^2) "
-        "(order 2); 0.2 allows the Bouzidi walls' measured 2.04-2.14")
-
-
 #: How far the LBM's finest tier run of a bed lies above the limit of its series: +3.8 % at D/dp = 5.2,
 #: 24 voxels per d_p, Bouzidi walls (docs/2026-12-17-lbm.md, "Bouzidi walls on the beds").
 _LBM_BED_FINEST_ABOVE_LIMIT = 0.038
@@ -552,7 +319,7 @@ def claim_lbm_bed_vs_fem(table: pd.DataFrame) -> Claim:
     source = (f"the estimated errors' sizes added, rounded up: FEM +{100 * FEM_SHRINK_EFFECT:.0f} % from the 1 % "
               f"shrink and >= {100 * FEM_MESH_ERROR:.0f} % from the mesh (docs/2026-12-13-fem-bed.md); LBM Bouzidi walls "
               f"+{100 * _LBM_BED_FINEST_ABOVE_LIMIT:.1f} % at 24 voxels per d_p against the "
-              f"limit of their series ({_LBM_NOTE}, \"Bouzidi walls on the beds\"; with half-way walls, -1.2 % from 16 "
+              f"limit of their series ({LBM_NOTE}, \"Bouzidi walls on the beds\"; with half-way walls, -1.2 % from 16 "
               "to 24, the sum was 15 %)")
     pairs, all_rows = [], []
     for label, case in (("the quick packed bed", QUICK_BED), ("the bed resolution study", BED_STUDY)):
@@ -612,129 +379,14 @@ def claim_bed_sph_vs_lbm(table: pd.DataFrame) -> Claim:
                  note=note, **read)
 
 
-#: The largest uncertainty (least-squares or fine-grid GCI, relative) at which an LBM array study
-#: counts as converged enough to judge its table comparison: the seed cell's Bouzidi error at 8
-#: voxels per diameter (1.7 % centred, 3.5 % as the mean over lattice positions:
-#: docs/2026-12-17-lbm.md), the coarsest level the studies use, rounded up; a wider band would
-#: pass against almost any table.
-LBM_ARRAY_MAX_GCI = 0.05
-
-
-@dataclasses.dataclass(frozen=True)
-class LBMStudy:
-    """An LBM resolution study of one case: its successful runs and the uncertainty of the finest.
-
-    ``resolutions`` are those asked for, coarse to fine, and ``values`` the quantity at each;
-    ``band`` is the relative numerical uncertainty of the finest value (None where the runs
-    give no estimate, ``what`` then saying why), ``method`` how it was found: four or more
-    runs, the least-squares uncertainty of Eca & Hoekstra (2014); three, the fine-grid GCI
-    of Celik et al. (2008).  ``extrapolated`` and ``order`` are those of the estimate.
-    """
-
-    resolutions: tuple[float, ...]
-    values: tuple[float, ...]
-    band: float | None
-    method: str
-    what: str
-    extrapolated: float | None = None
-    order: float | None = None
-
-    @property
-    def finest(self) -> float:
-        return self.values[-1]
-
-
-def lbm_resolution_study(table: pd.DataFrame, case: Case, quantity: str,
-                         minimum: int = 3) -> tuple[pd.DataFrame, LBMStudy | None]:
-    """(all LBM rows of ``case``, the study of its successful runs) from the campaign table.
-
-    The spacing is 1 / ``lattice_voxels_per_diameter``, the resolution the lattice realised
-    (the one asked for where a record lacks it).  The study is None with fewer than
-    ``minimum`` (at least 3) successful runs carrying ``quantity``.
-
-    >>> from validation.cases import SphereArray
-    >>> case = SphereArray(solid_fraction=0.125)
-    >>> rows = [{"case": case.cli_name, "backend": "lbm", "resolution": n, "status": "ok",
-    ...          "K": 4.0 * (1 - 2 / n**2), **{f"param_{k}": v for k, v in case.parameters().items()}}
-    ...         for n in (8, 12, 16, 24)]
-    >>> _, study = lbm_resolution_study(pd.DataFrame(rows), case, "K")
-    >>> study.method, round(study.order, 6), round(study.extrapolated, 9)
-    ('least squares', 2.0, 4.0)
-    """
-    rows = select_runs(table, case, "lbm")
-    ok = rows[rows["status"] == "ok"] if not rows.empty else rows
-    if quantity not in ok or ok[quantity].notna().sum() < max(3, minimum):
-        return rows, None
-    ok = ok[ok[quantity].notna()].sort_values("resolution")
-    realised = ok["lattice_voxels_per_diameter"] if "lattice_voxels_per_diameter" in ok else ok["resolution"]
-    h = 1.0 / realised.fillna(ok["resolution"]).to_numpy(float)
-    values = ok[quantity].to_numpy(float)
-    resolutions = tuple(float(r) for r in ok["resolution"])
-    kept = {"resolutions": resolutions, "values": tuple(float(v) for v in values)}
-    try:
-        if len(values) >= 4:
-            fit = least_squares_uncertainty(h, values)
-            kind = f"{fit.fit}, weighted" if fit.weighted else fit.fit
-            return rows, LBMStudy(**kept, band=float(fit.relative_uncertainty), method="least squares",
-                                  what=(f"least squares over {len(values)} runs ({kind}, p {fit.order:.2f}, "
-                                        f"extrapolated {fit.extrapolated:.5g}, sigma {fit.sigma:.2g})"),
-                                  extrapolated=float(fit.extrapolated), order=float(fit.order))
-        band = float(grid_convergence_index(h[-3:], values[-3:]))
-        three = convergence_study(h[-3:], values[-3:])
-        return rows, LBMStudy(**kept, band=band, method="GCI", what="GCI_fine of the three finest",
-                              extrapolated=float(three.extrapolated), order=float(three.observed_order))
-    except ValueError as error:
-        listed = ", ".join(f"{r:g}" for r in resolutions)
-        return rows, LBMStudy(**kept, band=None, method="none",
-                              what=f"no error estimate from resolutions {listed}: {error}")
-
-
-def lbm_table_claim(table: pd.DataFrame, name: str, statement: str, case: Case, quantity: str,
-                    table_value: float, rounding: float) -> Claim:
-    """The LBM's finest value against a published table, within the LBM's own error estimate.
-
-    The tolerance is not chosen: it is the LBM's own numerical uncertainty of its finest
-    run plus the table's rounding (relative), from :func:`lbm_resolution_study`: with four
-    or more runs of ``case`` the least-squares uncertainty of Eca & Hoekstra (2014) over all
-    of them (:func:`validation.convergence.least_squares_uncertainty`), which takes the
-    scatter of the runs about their power law into account; with three, the fine-grid
-    convergence index (Celik et al. 2008, F_s = 1.25,
-    :func:`validation.convergence.grid_convergence_index`).  The claim says that the table
-    lies inside the band the LBM's own resolution study puts around its finest value.  It
-    fails where that band misses the table (converging to another value, or an error
-    estimate too small) and, so that a wide band cannot pass by itself, where the study
-    gives no estimate or one above LBM_ARRAY_MAX_GCI.
-    """
-    source = (f"the LBM's numerical uncertainty of its finest run (four or more runs: least squares, Eca & Hoekstra "
-              f"2014; three: the fine-grid GCI, Celik et al. 2008) plus the table's rounding {rounding:.2g}; at most "
-              f"{LBM_ARRAY_MAX_GCI:g} ({_LBM_NOTE})")
-    rows, study = lbm_resolution_study(table, case, quantity)
-    read = {"quantity": quantity, "runs": run_labels(rows)}
-    if study is None:
-        return missing(name, statement, LBM_ARRAY_MAX_GCI, source,
-                       why_missing(rows, "lbm", f"{case.cli_name} at 3 or more resolutions"), **read)
-    resolutions = ", ".join(f"{r:g}" for r in study.resolutions)
-    if study.band is None:
-        failed = study.what
-    elif study.band > LBM_ARRAY_MAX_GCI:
-        failed = f"uncertainty {study.band:.3g} ({study.what}) above {LBM_ARRAY_MAX_GCI:g} at resolutions {resolutions}"
-    else:
-        failed = None
-    if failed is not None:
-        # judged, and failed: a study without a usable error band says nothing about the table
-        return dataclasses.replace(judge(name, statement, study.finest, table_value, 0.0, source, note=failed, **read),
-                                   passed=False)
-    return judge(name, statement, study.finest, table_value, study.band + rounding, source,
-                 note=f"resolutions {resolutions}: uncertainty {study.band:.3g} ({study.what}), error of the finest "
-                      f"{study.finest / table_value - 1.0:+.3g}", **read)
-
-
 #: The largest least-squares uncertainty of an LBM bed permeability at which the claim
 #: lbm-beds-uncertainty counts a seed bed as bounded: the accuracy the SPH bed threshold states
 #: (5 %, validation.adapters.sph, RUNNERS[PackedBed]), since the LBM on the same packing is the
 #: reference that threshold is judged against (claim sph-beds-resolved-k-vs-lbm); a reference
 #: less certain than the tolerance it judges cannot judge it.
 LBM_BED_MAX_UNCERTAINTY = 0.05
+
+
 #: Fewest LBM levels of a bed for its uncertainty: the least-squares fit needs four
 #: (three-level GCIs of the beds are indications, not bounds: docs/2026-12-17-lbm.md, "The seed's
 #: beds on their case packings, three levels each").
@@ -756,7 +408,7 @@ def claim_lbm_beds_uncertainty(table: pd.DataFrame) -> Claim:
                  f"uncertainty of its finest run is at most {LBM_BED_MAX_UNCERTAINTY:.0%} at each D/dp")
     source = ("5 %: the accuracy the SPH bed threshold states (validation.adapters.sph, RUNNERS), which the LBM on "
               "the same packing is the reference for (claim sph-beds-resolved-k-vs-lbm); least squares after "
-              f"Eca & Hoekstra (2014), validation.convergence.least_squares_uncertainty ({_LBM_NOTE})")
+              f"Eca & Hoekstra (2014), validation.convergence.least_squares_uncertainty ({LBM_NOTE})")
     studies, lacking, all_rows = [], [], []
     for bed in paper_beds():
         rows, study = lbm_resolution_study(table, bed, "permeability", minimum=LBM_BED_MIN_LEVELS)
@@ -777,97 +429,3 @@ def claim_lbm_beds_uncertainty(table: pd.DataFrame) -> Claim:
                        + (f"; {bands}" if bands else ""), "at_least", **read)
     bounded = [s.band is not None and s.band <= LBM_BED_MAX_UNCERTAINTY for _, s in studies]
     return judge(name, statement, sum(bounded) / len(bounded), 1.0, 0.0, source, "at_least", note=bands, **read)
-
-
-def _lbm_zick_homsy_claim(solid_fraction: float, K_table: float) -> Callable[[pd.DataFrame], Claim]:
-    def claim(table: pd.DataFrame) -> Claim:
-        return lbm_table_claim(
-            table, f"lbm-sphere-array-c{solid_fraction:g}",
-            f"Zick & Homsy's K at c = {solid_fraction:g} lies within the GCI band of the finest LBM run",
-            SphereArray(solid_fraction=solid_fraction), "K", K_table,
-            _half_unit_of_last_digit(K_table) / K_table)
-
-    claim.__name__ = f"claim_lbm_sphere_array_c{solid_fraction:g}"
-    return claim
-
-
-def _lbm_cylinder_claim(solid_fraction: float) -> Callable[[pd.DataFrame], Claim]:
-    case = CylinderArray(solid_fraction=solid_fraction)
-
-    def claim(table: pd.DataFrame) -> Claim:
-        reference = reference_values(case).get("F_over_mu_U")
-        return lbm_table_claim(
-            table, f"lbm-cylinder-array-c{solid_fraction:g}",
-            f"Sangani & Acrivos' F/(mu U) at c = {solid_fraction:g} lies within the GCI band of the finest LBM run",
-            case, "F_over_mu_U", reference, _half_unit_of_last_digit(reference) / reference)
-
-    claim.__name__ = f"claim_lbm_cylinder_array_c{solid_fraction:g}"
-    return claim
-
-
-CLAIMS += [claim_bed_force_independence, claim_bed_porosity, claim_lbm_sphere_drag, claim_lbm_poiseuille_order]
-PAPER_BED_CLAIMS: list[Callable[[pd.DataFrame], Claim]] = [claim_lbm_bed_vs_fem, claim_lbm_beds_uncertainty,
-                                                           claim_beds_steady,
-                                                           claim_bed_ergun_large_ratio,
-                                                           claim_bed_sph_vs_fem, claim_bed_sph_vs_lbm,
-                                                           claim_beds_resolved_sph_vs_fem,
-                                                           claim_beds_resolved_sph_vs_lbm]
-
-
-def _half_unit_of_last_digit(value: float) -> float:
-    """Half a unit in the last printed digit of a tabulated value: 15.4 -> 0.05, 2.810 -> 0.0005.
-
-    >>> _half_unit_of_last_digit(15.4), _half_unit_of_last_digit(2.81)
-    (0.05, 0.005)
-    """
-    text = repr(float(value))
-    decimals = len(text.split(".")[1]) if "." in text and "e" not in text else 0
-    return 0.5 * 10.0**-decimals
-
-
-def _zick_homsy_claim(solid_fraction: float, K_table: float) -> Callable[[pd.DataFrame], Claim]:
-    # docs/targets.md: FEM within 0.2 % of Zick & Homsy; but no tighter than the table's own rounding.
-    # (The tuple drops trailing zeros, 2.810 -> 2.81, so the rounding bound is conservative there.)
-    tolerance = max(2e-3, _half_unit_of_last_digit(K_table) / K_table)
-
-    def claim(table: pd.DataFrame) -> Claim:
-        case = SphereArray(solid_fraction=solid_fraction)
-        rows, best = finest_ok(table, case, "fem", "K")
-        name = f"fem-sphere-array-c{solid_fraction:g}"
-        statement = f"FEM drag K of a simple cubic array at c = {solid_fraction:g} matches Zick & Homsy's table"
-        source = ("docs/targets.md: within 0.2 % of Zick & Homsy (1982), or half a unit of the table's last "
-                  "digit if larger")
-        read = {"quantity": "K", "runs": run_labels(rows)}
-        if best is None:
-            return missing(name, statement, tolerance, source, why_missing(rows, "fem", case.cli_name), **read)
-        return judge(name, statement, float(best["K"]), K_table, tolerance, source,
-                      note=f"finest resolution {best['resolution']:g}", **read)
-
-    claim.__name__ = f"claim_fem_sphere_array_c{solid_fraction:g}"
-    return claim
-
-
-def paper_claims() -> list[Callable[[pd.DataFrame], Claim]]:
-    """The quick claims plus the table sweeps of the paper tier."""
-
-    extra: list[Callable[[pd.DataFrame], Claim]] = []
-    try:
-        from reference.analytic import ZICK_HOMSY_SIMPLE_CUBIC
-    except ImportError:
-        table_K = {}
-    else:
-        table_K = dict(ZICK_HOMSY_SIMPLE_CUBIC)
-    extra += [_zick_homsy_claim(c, table_K[c]) for c in PAPER_SPHERE_FRACTIONS if c in table_K]
-    extra += [_cylinder_claim(c) for c in PAPER_CYLINDER_FRACTIONS if c not in CYLINDER_FRACTIONS]
-    extra += [_lbm_zick_homsy_claim(c, table_K[c]) for c in PAPER_SPHERE_FRACTIONS if c in table_K]
-    extra += [_lbm_cylinder_claim(c) for c in LBM_CYLINDER_FRACTIONS]
-    return [*CLAIMS, claim_sph_sphere_drag, claim_sph_sphere_order, *extra, *PAPER_BED_CLAIMS]
-
-
-def claims_for_tier(tier: str) -> list[Callable[[pd.DataFrame], Claim]]:
-    """The claims a tier's campaign is meant to evaluate (``quick`` or ``paper``)."""
-    if tier == "quick":
-        return list(CLAIMS)
-    if tier == "paper":
-        return paper_claims()
-    raise ValueError(f"unknown tier {tier!r}; known tiers: quick, paper")
