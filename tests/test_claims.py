@@ -111,6 +111,17 @@ def test_paper_claims_extend_the_quick_ones_and_unknown_tier_is_rejected():
         claims_module.claims_for_tier("huge")
 
 
+def test_every_claim_of_the_study_is_evaluated_by_a_tier():
+    # A claim that no tier lists is never judged, in the report or by pytest validation/, while
+    # the tier still pays for its runs: four did so from 2026-12-13 to 2026-12-24.
+    empty = pd.DataFrame(columns=["case", "backend", "resolution", "status"])
+    listed = {claim(empty).name for claim in claims_module.claims_for_tier("paper")}
+    defined = {name: getattr(module, name) for module in (bed_claims, case_claims)
+               for name in module.__all__ if name.startswith("claim_")}
+    unlisted = sorted(name for name, claim in defined.items() if claim(empty).name not in listed)
+    assert not unlisted, f"claims no tier evaluates: {unlisted}"
+
+
 def test_zick_homsy_claim_tolerance_is_not_tighter_than_the_table_rounding():
     claim = case_claims.fem_sphere_array_claim(0.343, 15.4)  # tabulated to 3 digits
     case = SphereArray(solid_fraction=0.343)

@@ -42,9 +42,13 @@ from validation.study.claims.reference_cases import (
     claim_fem_sphere_drag,
     claim_lbm_poiseuille_order,
     claim_lbm_sphere_drag,
+    claim_sph_drag_follows_periodic_array,
     claim_sph_poiseuille_order,
     claim_sph_sphere_drag,
+    claim_sph_sphere_matches_fem,
     claim_sph_sphere_order,
+    claim_sph_taylor_green_decay,
+    claim_sph_taylor_green_refines,
     claim_sph_taylor_green_stable,
     fem_cylinder_array_claim,
     fem_sphere_array_claim,
@@ -89,7 +93,12 @@ PAPER_BED_CLAIMS: list[Callable[[pd.DataFrame], Claim]] = [
 
 
 def paper_claims() -> list[Callable[[pd.DataFrame], Claim]]:
-    """The quick claims plus the table sweeps of the paper tier."""
+    """The paper tier's claims: the quick ones, then the paper tier's own.
+
+    In order: the SPH in the seed's sphere cell (at the seed's resolution, its order, against
+    the FEM, over the seed's Re sweep), the Taylor-Green accuracy and its convergence, the
+    tables' sweeps (Zick & Homsy, Sangani & Acrivos; FEM and LBM) and the beds.
+    """
 
     extra: list[Callable[[pd.DataFrame], Claim]] = []
     try:
@@ -102,7 +111,10 @@ def paper_claims() -> list[Callable[[pd.DataFrame], Claim]]:
     extra += [fem_cylinder_array_claim(c) for c in PAPER_CYLINDER_FRACTIONS if c not in CYLINDER_FRACTIONS]
     extra += [lbm_sphere_array_claim(c, table_K[c]) for c in PAPER_SPHERE_FRACTIONS if c in table_K]
     extra += [lbm_cylinder_array_claim(c) for c in LBM_CYLINDER_FRACTIONS]
-    return [*CLAIMS, claim_sph_sphere_drag, claim_sph_sphere_order, *extra, *PAPER_BED_CLAIMS]
+    seed_sphere = [claim_sph_sphere_drag, claim_sph_sphere_order, claim_sph_sphere_matches_fem,
+                   claim_sph_drag_follows_periodic_array]
+    taylor_green = [claim_sph_taylor_green_decay, claim_sph_taylor_green_refines]
+    return [*CLAIMS, *seed_sphere, *taylor_green, *extra, *PAPER_BED_CLAIMS]
 
 
 def claims_for_tier(tier: str) -> list[Callable[[pd.DataFrame], Claim]]:
