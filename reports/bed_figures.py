@@ -17,9 +17,9 @@ from reports.bed_tables import (
     bed_study_runs,
     correlation_columns,
     finest_bed_runs,
-    realised_resolutions,
 )
 from reports.figures import BACKEND_COLOURS, BACKEND_MARKERS, plot_points, resolution_status, resolved_mask, row_label
+from validation.study.claims.lbm_study import realised_resolutions
 
 __all__ = [
     "bed_darcy_figure",

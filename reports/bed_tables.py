@@ -17,6 +17,7 @@ import pandas as pd
 
 from reports.figures import ok_runs, resolved_mask
 from validation.convergence import richardson_extrapolate
+from validation.study.claims.lbm_study import realised_resolutions
 
 __all__ = [
     "PACKING_ENSEMBLE_ORDER",
@@ -38,7 +39,6 @@ __all__ = [
     "lbm_bed_convergence",
     "packing_ensembles",
     "packing_scatter_numbers",
-    "realised_resolutions",
 ]
 
 
@@ -75,19 +75,6 @@ def correlation_columns(rows: pd.DataFrame) -> dict[str, str]:
     from validation.beds.correlations import WALL_CORRELATIONS, correlation_column
 
     return {name: correlation_column(name) for name in WALL_CORRELATIONS if correlation_column(name) in rows}
-
-
-def realised_resolutions(rows: pd.DataFrame) -> np.ndarray:
-    """Per LBM run of ``rows``, the voxels per d_p the lattice realised, else the resolution asked for."""
-    if "lattice_voxels_per_diameter" not in rows:
-        return rows["resolution"].to_numpy(float)
-    return rows["lattice_voxels_per_diameter"].fillna(rows["resolution"]).to_numpy(float)
-
-
-def _realised_voxels(row: pd.Series, nominal: float) -> float:
-    """Voxels per d_p the lattice realised (``lattice_voxels_per_diameter``), else the one asked for."""
-    value = float(row.get("lattice_voxels_per_diameter", float("nan")))
-    return value if np.isfinite(value) else nominal
 
 
 def bed_correlation_table(table: pd.DataFrame) -> pd.DataFrame | None:
@@ -420,7 +407,7 @@ def _packing_ensemble_rows(table: pd.DataFrame, bed) -> pd.DataFrame:
         if any(rows.empty for rows in levels.values()):
             continue
         coarse, fine = levels[coarse_n].iloc[-1], levels[fine_n].iloc[-1]
-        n_c, n_f = _realised_voxels(coarse, coarse_n), _realised_voxels(fine, fine_n)
+        n_c, n_f = (float(realised_resolutions(levels[n].iloc[-1:])[0]) for n in (coarse_n, fine_n))
         k_c, k_f = float(coarse["permeability"]), float(fine["permeability"])
         record = {"seed": seed, "porosity": float(fine.get("porosity", float("nan"))), "n_coarse": n_c, "n_fine": n_f,
                   "k_coarse": k_c, "k_fine": k_f,
