@@ -199,6 +199,31 @@ def test_the_study_bed_sph_against_the_lbm_reads_both_finest_runs_and_says_when_
     assert bed_claims.claim_bed_sph_vs_lbm(table[table["backend"] == "sph"]).passed is None
 
 
+def test_the_study_bed_sph_and_lbm_are_judged_within_their_combined_uncertainty():
+    from validation.study.instances import BED_STUDY
+
+    limit = 1.75e-12
+    # the LBM's levels with a little scatter about a second-order law: a band of about 1 %
+    lbm = [_row(BED_STUDY, "lbm", n, permeability=limit * (1 + 4.0 / n**2) * (1 + s))
+           for n, s in ((12, 2e-3), (16, -2e-3), (24, 1e-3), (32, -1e-3))]
+
+    def sph(limit_sph, levels=(96, 112, 128)):
+        return [_row(BED_STUDY, "sph", n, permeability=limit_sph * (1 + 3e5 / n**3.5)) for n in levels]
+
+    same = bed_claims.claim_bed_sph_vs_lbm_uncertainty(pd.DataFrame([*sph(limit), *lbm]))
+    assert same.passed is True
+    assert 0.0 < same.tolerance <= math.hypot(bed_claims.BED_STUDY_MAX_UNCERTAINTY, bed_claims.BED_STUDY_MAX_UNCERTAINTY)
+    assert "SPH at 96, 112, 128 across: GCI" in same.note and "least squares over 4 runs" in same.note
+    # an SPH converging 15 % above the LBM's limit: outside both bands together
+    assert bed_claims.claim_bed_sph_vs_lbm_uncertainty(pd.DataFrame([*sph(1.15 * limit), *lbm])).passed is False
+    # the same SPH law on coarser levels: its GCI is too wide to judge with, so it fails, whatever the values
+    coarse = bed_claims.claim_bed_sph_vs_lbm_uncertainty(pd.DataFrame([*sph(limit, (48, 64, 80)), *lbm]))
+    assert coarse.passed is False and "uncertainty unusable (SPH" in coarse.note
+    # too few levels of either: not evaluated
+    assert bed_claims.claim_bed_sph_vs_lbm_uncertainty(pd.DataFrame([*sph(limit)[1:], *lbm])).passed is None
+    assert bed_claims.claim_bed_sph_vs_lbm_uncertainty(pd.DataFrame([*sph(limit), *lbm[1:]])).passed is None
+
+
 def test_the_lbm_against_the_fem_is_judged_on_both_packings_and_waits_for_the_second():
     from validation.study.instances import BED_STUDY, QUICK_BED
 

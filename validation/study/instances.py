@@ -90,14 +90,17 @@ QUICK_BED = PackedBed(diameter_ratio=5.2, superficial_velocity=BED_SUPERFICIAL_V
 # (claim sph-bed-force-independence), on which the one-force runs of every other bed rest.
 LINEARITY_BED = PackedBed(diameter_ratio=5.2, superficial_velocity=BED_SUPERFICIAL_VELOCITY, body_forces=2)
 QUICK_BED_RESOLUTION = 24.0
-# The SPH resolution study of one bed : D/dp = 5.2 at 24 to 80 particles across D (64: 55,847 particles,
-# ~10 minutes here, 80: ~109,000; docs/2026-12-13-sph-bed-runs.md, "Resolution"). The packing is the
-# case's (validation.beds.geometry.case_packing) and the SPH fits its spacing to the slice; 3.25 dp = 125 um
-# is a whole number of spacings D / n at all six resolutions (0.625 n) and at least the 13 spacings the
-# neighbour search needs at 24, so every level runs exactly the resolution it names, on one box (75 spheres).
+# The SPH resolution study of one bed : D/dp = 5.2 at 24 to 128 particles across D (64: 55,847 particles,
+# 128: 445,713, 30 minutes and 3.2 GB on one thread; docs/2026-12-13-sph-bed-runs.md, "Resolution", and
+# docs/2026-12-17-sph-bed-sweep.md, "The study bed beyond 80 across"). 96-128 are where the SPH's k meets
+# the LBM's on these spheres (claim sph-bed-k-vs-lbm-within-uncertainty); 80 (d_p = 15.4 h) set the bed
+# threshold against the FEM. The packing is the case's (validation.beds.geometry.case_packing) and the SPH
+# fits its spacing to the slice; 3.25 dp = 125 um is a whole number of spacings D / n at every level (0.625 n)
+# and at least the 13 spacings the neighbour search needs at 24, so every level runs exactly the resolution
+# it names, on one box (75 spheres).
 BED_STUDY = PackedBed(diameter_ratio=5.2, superficial_velocity=BED_SUPERFICIAL_VELOCITY,
                       length_in_particle_diameters=3.25)
-BED_STUDY_RESOLUTIONS = (24.0, 32.0, 40.0, 48.0, 64.0, 80.0)
+BED_STUDY_RESOLUTIONS = (24.0, 32.0, 40.0, 48.0, 64.0, 80.0, 96.0, 112.0, 128.0)
 # The FEM beside it, elements per d_p (docs/2026-12-13-fem-bed.md: the mesh has no asymptotic range at
 # the contacts, so the finest mesh that fits the machine is the reference).
 BED_STUDY_FEM_RESOLUTIONS = (3.0, 4.0, 5.0, 6.0)

@@ -29,6 +29,7 @@ from validation.study.claims.beds import (
     claim_bed_porosity,
     claim_bed_sph_vs_fem,
     claim_bed_sph_vs_lbm,
+    claim_bed_sph_vs_lbm_uncertainty,
     claim_beds_resolved_sph_vs_fem,
     claim_beds_resolved_sph_vs_lbm,
     claim_beds_steady,
@@ -87,6 +88,7 @@ PAPER_BED_CLAIMS: list[Callable[[pd.DataFrame], Claim]] = [
     claim_bed_ergun_large_ratio,
     claim_bed_sph_vs_fem,
     claim_bed_sph_vs_lbm,
+    claim_bed_sph_vs_lbm_uncertainty,
     claim_beds_resolved_sph_vs_fem,
     claim_beds_resolved_sph_vs_lbm,
 ]

@@ -9,6 +9,7 @@ own resolution study bounds each seed bed's permeability (claim lbm-beds-uncerta
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -21,6 +22,7 @@ from validation.convergence import convergence_study, spacing_from_counts
 from validation.study.claims.lbm_study import LBM_NOTE, lbm_resolution_study
 from validation.study.instances import (
     BED_STUDY,
+    BED_STUDY_RESOLUTIONS,
     FEM_MESH_ERROR,
     FEM_SHRINK_EFFECT,
     LINEARITY_BED,
@@ -31,9 +33,10 @@ from validation.study.instances import (
     paper_beds,
 )
 
-__all__ = ["claim_bed_ergun_large_ratio", "claim_bed_force_independence", "claim_bed_porosity", "claim_bed_sph_vs_fem",
-           "claim_bed_sph_vs_lbm", "claim_beds_resolved_sph_vs_fem", "claim_beds_resolved_sph_vs_lbm",
-           "claim_beds_steady", "claim_lbm_bed_vs_fem", "claim_lbm_beds_uncertainty", "FORCE_INDEPENDENCE_TOLERANCE",
+__all__ = ["BED_STUDY_MAX_UNCERTAINTY", "claim_bed_ergun_large_ratio", "claim_bed_force_independence",
+           "claim_bed_porosity", "claim_bed_sph_vs_fem", "claim_bed_sph_vs_lbm", "claim_bed_sph_vs_lbm_uncertainty",
+           "claim_beds_resolved_sph_vs_fem", "claim_beds_resolved_sph_vs_lbm", "claim_beds_steady",
+           "claim_lbm_bed_vs_fem", "claim_lbm_beds_uncertainty", "FORCE_INDEPENDENCE_TOLERANCE",
            "LBM_BED_MAX_UNCERTAINTY", "LBM_BED_MIN_LEVELS"]
 
 
@@ -197,7 +200,8 @@ def claim_bed_sph_vs_fem(table: pd.DataFrame) -> Claim:
 
     name = "sph-bed-k-vs-fem"
     statement = ("SPH permeability of the D/dp = 5.2 study bed at the finest resolution of its study "
-                 "(up to 80 particles across D) lies within 18 % of the FEM permeability of the same packing")
+                 f"(up to {max(BED_STUDY_RESOLUTIONS):g} particles across D) lies within 18 % of the FEM permeability "
+                 "of the same packing")
     tolerance = 0.18
     source = ("5 %: the seed's SPH accuracy on its sphere benchmark (Fig. 3); 13 %: the FEM bed's estimated "
               "error (reference.bed: >= 2 % from the mesh, +11 % from the 1 % sphere shrink)")
@@ -352,9 +356,9 @@ def claim_bed_sph_vs_lbm(table: pd.DataFrame) -> Claim:
     SPH's excess; the note names the LBM's series where it does not fall.
     """
     name = "sph-bed-k-vs-lbm"
-    statement = ("SPH permeability of the D/dp = 5.2 study bed at the finest resolution of its study (up to 80 "
-                 f"particles across D) lies within {100 * SPH_BED_STATED_ACCURACY:.0f} % of the LBM's finest on the same 75 "
-                 "spheres (spheres whole)")
+    statement = ("SPH permeability of the D/dp = 5.2 study bed at the finest resolution of its study (up to "
+                 f"{max(BED_STUDY_RESOLUTIONS):g} particles across D) lies within {100 * SPH_BED_STATED_ACCURACY:.0f} % "
+                 "of the LBM's finest on the same 75 spheres (spheres whole)")
     tolerance = SPH_BED_STATED_ACCURACY
     source = ("5 %: the accuracy the SPH bed threshold states (validation.adapters.sph, RUNNERS), set on this bed "
               "against the FEM; nothing is added for the LBM, whose Bouzidi series falls with resolution, so that "
@@ -377,6 +381,68 @@ def claim_bed_sph_vs_lbm(table: pd.DataFrame) -> Claim:
         note += " (not falling with resolution: the finest need not lie above the limit)"
     return judge(name, statement, float(sph["permeability"]), float(lbm["permeability"]), tolerance, source,
                  note=note, **read)
+
+
+#: The largest numerical uncertainty (relative) of either backend at which claim
+#: sph-bed-k-vs-lbm-uncertainty judges: the accuracy the SPH bed threshold states; a wider band
+#: would pass against almost any reference.
+BED_STUDY_MAX_UNCERTAINTY = SPH_BED_STATED_ACCURACY
+
+
+def claim_bed_sph_vs_lbm_uncertainty(table: pd.DataFrame) -> Claim:
+    """The SPH and the LBM on the study bed's spheres agree within their combined numerical uncertainty.
+
+    Each backend's finest run of the study bed (:data:`validation.study.instances.BED_STUDY`)
+    carries its own estimate of its numerical uncertainty: the SPH's, the fine-grid GCI of
+    Celik et al. (2008) over its three finest levels
+    (:func:`validation.convergence.convergence_study`); the LBM's, the least-squares band of
+    Eca & Hoekstra (2014) over its levels (:func:`lbm_resolution_study`, at least
+    LBM_BED_MIN_LEVELS). The two solvers are independent, so their uncertainties combine by
+    root sum square, as ASME V&V 20-2009 combines the uncertainties of a comparison.
+    Measured: k_SPH against k_LBM at the finest runs; tolerance: sqrt(U_SPH^2 + U_LBM^2).
+    It fails where the two differ by more and, so that a wide band cannot pass by itself,
+    where either study gives no estimate or one above BED_STUDY_MAX_UNCERTAINTY.
+    """
+    name = "sph-bed-k-vs-lbm-uncertainty"
+    statement = ("On the D/dp = 5.2 study bed's 75 spheres the SPH's and the LBM's finest permeabilities agree within "
+                 "their combined numerical uncertainty (the SPH's fine-grid GCI of its three finest levels and the "
+                 f"LBM's least-squares band, root sum square; each at most {BED_STUDY_MAX_UNCERTAINTY:.0%})")
+    source = ("each backend's own resolution study: Celik et al. (2008) for the SPH, Eca & Hoekstra (2014) for the "
+              "LBM; combined by root sum square (ASME V&V 20-2009); at most "
+              f"{BED_STUDY_MAX_UNCERTAINTY:.0%} each, the accuracy the SPH bed threshold states")
+    rows = select_runs(table, BED_STUDY, "sph")
+    ok = rows[rows["status"] == "ok"] if not rows.empty else rows
+    if not ok.empty and "permeability" in ok:
+        ok = ok[ok["permeability"].notna()].sort_values("resolution")
+    lbm_rows, lbm = lbm_resolution_study(table, BED_STUDY, "permeability", minimum=LBM_BED_MIN_LEVELS)
+    read = {"quantity": "permeability", "runs": run_labels(rows, lbm_rows)}
+    if len(ok) < 3 or "permeability" not in ok or lbm is None:
+        lacking = "sph" if len(ok) < 3 or "permeability" not in ok else "lbm"
+        levels = "three SPH levels" if lacking == "sph" else f"{LBM_BED_MIN_LEVELS} LBM levels"
+        return missing(name, statement, BED_STUDY_MAX_UNCERTAINTY, source,
+                       why_missing(rows if lacking == "sph" else lbm_rows, lacking,
+                                   f"the D/dp = 5.2 study bed at {levels}"), **read)
+    resolutions = ok["resolution"].to_numpy(float)[-3:]
+    k = ok["permeability"].to_numpy(float)[-3:]
+    k_sph, k_lbm = float(k[-1]), lbm.finest
+    sph = convergence_study(spacing_from_counts(resolutions, 1), k)
+    levels = ", ".join(f"{n:g}" for n in resolutions)
+    sph_text = (f"SPH at {levels} across: {sph.convergence_type}" if sph.convergence_type != "monotonic" else
+                f"SPH at {levels} across: GCI {sph.gci_fine:.3g} (p {sph.observed_order:.2f}, Richardson "
+                f"{sph.extrapolated:.4g})")
+    lbm_text = f"LBM at {', '.join(f'{n:g}' for n in lbm.resolutions)} voxels per d_p: {lbm.what}"
+    note = f"k_SPH / k_LBM = {k_sph / k_lbm:.4f}; {sph_text}; {lbm_text}"
+    u_sph = float(sph.gci_fine) if sph.convergence_type == "monotonic" else None
+    bands = {"SPH": u_sph, "LBM": lbm.band}
+    unusable = [f"{who} {'no estimate' if u is None else f'{u:.3g}'}" for who, u in bands.items()
+                if u is None or not u <= BED_STUDY_MAX_UNCERTAINTY]
+    if unusable:
+        # judged, and failed: a study without a usable band says nothing about the other backend
+        return dataclasses.replace(judge(name, statement, k_sph, k_lbm, 0.0, source,
+                                         note=f"uncertainty unusable ({', '.join(unusable)}); {note}", **read),
+                                   passed=False)
+    tolerance = math.hypot(u_sph, lbm.band)
+    return judge(name, statement, k_sph, k_lbm, tolerance, source, note=note, **read)
 
 
 #: The largest least-squares uncertainty of an LBM bed permeability at which the claim

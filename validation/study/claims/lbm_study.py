@@ -12,13 +12,15 @@ from __future__ import annotations
 
 import dataclasses
 
+import numpy as np
 import pandas as pd
 
 from validation.cases import Case
 from validation.claims import Claim, judge, missing, run_labels, select_runs, why_missing
 from validation.convergence import convergence_study, grid_convergence_index, least_squares_uncertainty
 
-__all__ = ["LBM_ARRAY_MAX_GCI", "LBM_NOTE", "lbm_resolution_study", "lbm_table_claim", "LBMStudy"]
+__all__ = ["LBM_ARRAY_MAX_GCI", "LBM_NOTE", "lbm_resolution_study", "lbm_table_claim", "LBMStudy",
+           "realised_resolutions"]
 
 #: Where the LBM's measurements are written up (the claims' sources cite it).
 LBM_NOTE = "docs/2026-12-17-lbm.md"
@@ -30,6 +32,21 @@ LBM_NOTE = "docs/2026-12-17-lbm.md"
 #: docs/2026-12-17-lbm.md), the coarsest level the studies use, rounded up; a wider band would
 #: pass against almost any table.
 LBM_ARRAY_MAX_GCI = 0.05
+
+
+def realised_resolutions(rows: pd.DataFrame) -> np.ndarray:
+    """Per LBM run of ``rows``, the voxels per length scale the lattice realised, else the resolution asked for.
+
+    A box fitted to whole voxels realises a resolution near the one asked for
+    (``lattice_voxels_per_diameter`` in the record); a record without it, or without a value,
+    gives the one asked for.
+
+    >>> realised_resolutions(pd.DataFrame({"resolution": [8.0, 12.0], "lattice_voxels_per_diameter": [8.18, None]}))
+    array([ 8.18, 12.  ])
+    """
+    if "lattice_voxels_per_diameter" not in rows:
+        return rows["resolution"].to_numpy(float)
+    return rows["lattice_voxels_per_diameter"].fillna(rows["resolution"]).to_numpy(float)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -78,8 +95,7 @@ def lbm_resolution_study(table: pd.DataFrame, case: Case, quantity: str,
     if quantity not in ok or ok[quantity].notna().sum() < max(3, minimum):
         return rows, None
     ok = ok[ok[quantity].notna()].sort_values("resolution")
-    realised = ok["lattice_voxels_per_diameter"] if "lattice_voxels_per_diameter" in ok else ok["resolution"]
-    h = 1.0 / realised.fillna(ok["resolution"]).to_numpy(float)
+    h = 1.0 / realised_resolutions(ok)
     values = ok[quantity].to_numpy(float)
     resolutions = tuple(float(r) for r in ok["resolution"])
     kept = {"resolutions": resolutions, "values": tuple(float(v) for v in values)}
