@@ -410,10 +410,8 @@ def claim_bed_sph_vs_lbm_uncertainty(table: pd.DataFrame) -> Claim:
     source = ("each backend's own resolution study: Celik et al. (2008) for the SPH, Eca & Hoekstra (2014) for the "
               "LBM; combined by root sum square (ASME V&V 20-2009); at most "
               f"{BED_STUDY_MAX_UNCERTAINTY:.0%} each, the accuracy the SPH bed threshold states")
-    rows = select_runs(table, BED_STUDY, "sph")
-    ok = rows[rows["status"] == "ok"] if not rows.empty else rows
-    if not ok.empty and "permeability" in ok:
-        ok = ok[ok["permeability"].notna()].sort_values("resolution")
+    rows, ok = _bed_rows(table, (BED_STUDY,), None)
+    ok = ok.sort_values("resolution") if not ok.empty else ok
     lbm_rows, lbm = lbm_resolution_study(table, BED_STUDY, "permeability", minimum=LBM_BED_MIN_LEVELS)
     read = {"quantity": "permeability", "runs": run_labels(rows, lbm_rows)}
     if len(ok) < 3 or "permeability" not in ok or lbm is None:
