@@ -155,6 +155,27 @@ def test_figure3_claim_says_which_reference_the_sph_drag_follows(follows, expect
     assert claim.passed is expected, claim.message()
 
 
+def _taylor_green_table(errors):
+    from validation.cases import TaylorGreen
+
+    exact = -0.78957  # -8 pi^2 / Re at Re = 100 (sph.setups.taylor_green_decay_rate)
+    return pd.DataFrame([_row(TaylorGreen(), "sph", nx, decay_rate=exact * (1 + e), decay_rate_exact=exact)
+                         for nx, e in errors.items()])
+
+
+def test_the_taylor_green_refinement_claim_reads_every_refinement_not_only_the_last():
+    # the seed's scheme as the paper tier runs it: 11.1 / 15.7 / 3.7 % (docs/2026-12-17-sph-parameters-history.md)
+    rising_then_falling = case_claims.claim_sph_taylor_green_refines(
+        _taylor_green_table({25: 0.111, 50: 0.157, 100: 0.0374}))
+    assert rising_then_falling.passed is False
+    assert rising_then_falling.measured == pytest.approx(0.111 / 0.157)
+    assert "worst step nx = 25 -> 50" in rising_then_falling.note
+    falling = case_claims.claim_sph_taylor_green_refines(_taylor_green_table({25: 0.12, 50: -0.05, 100: 0.02}))
+    assert falling.passed is True and falling.measured == pytest.approx(2.4)
+    one_level = case_claims.claim_sph_taylor_green_refines(_taylor_green_table({100: 0.02}))
+    assert one_level.passed is None
+
+
 def test_sph_against_fem_claim_uses_the_finest_fem_run():
     seed = SphereArray()
     table = pd.DataFrame([_row(seed, "fem", 8, K=2.9), _row(seed, "fem", 20, K=2.8436),

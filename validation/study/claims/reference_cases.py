@@ -10,6 +10,7 @@ resolution study (:mod:`validation.study.claims.lbm_study`).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import numpy as np
@@ -221,18 +222,23 @@ def claim_sph_taylor_green_decay(table: pd.DataFrame) -> Claim:
 
 def claim_sph_taylor_green_refines(table: pd.DataFrame) -> Claim:
     name = "sph-taylor-green-error-falls"
-    statement = "The SPH Taylor-Green decay-rate error falls as the resolution doubles"
-    source = "a consistent discretisation: its error must fall under refinement"
+    statement = "The SPH Taylor-Green decay-rate error falls at every refinement of the tier's resolutions"
+    source = ("a consistent discretisation: its error must fall under refinement; every step is read, the "
+              "worst coarse / fine error ratio must be at least 1")
     rows, ok = _taylor_green_errors(table)
     read = {"quantity": "decay_rate", "runs": run_labels(rows)}
     if len(ok) < 2:
         return missing(name, statement, 0.0, source,
                         why_missing(rows, "sph", "taylor-green at two or more resolutions"), "at_least", **read)
     err = (ok["decay_rate"] / ok["decay_rate_exact"] - 1.0).abs().to_numpy()
-    ratio = float(err[-2] / err[-1]) if err[-1] > 0 else float("inf")
-    return judge(name, statement, ratio, 1.0, 0.0, source, "at_least",
-                  note=f"error ratio coarse/fine at nx = {', '.join(f'{r:g}' for r in ok['resolution'])}: "
-                       f"{', '.join(f'{e:.3g}' for e in err)}", **read)
+    resolutions = ok["resolution"].to_numpy()
+    # a zero error at a finer level is a fall, whatever the coarser one was
+    ratios = [float(coarse / fine) if fine > 0 else math.inf for coarse, fine in zip(err[:-1], err[1:])]
+    worst = int(np.argmin(ratios))
+    return judge(name, statement, ratios[worst], 1.0, 0.0, source, "at_least",
+                  note=f"|error| at nx = {', '.join(f'{r:g}' for r in resolutions)}: "
+                       f"{', '.join(f'{e:.3g}' for e in err)}; worst step nx = {resolutions[worst]:g} -> "
+                       f"{resolutions[worst + 1]:g}", **read)
 
 
 def claim_lbm_sphere_drag(table: pd.DataFrame) -> Claim:
