@@ -72,7 +72,7 @@ def test_run_with_resolution(echo, capsys):
         (["run", "sphere-array", "--backend", "echo", "--param", "re=20"], "re = 20.0 is out of range"),
         (["run", "sphere-array", "--backend", "echo", "--param", "re"], "--param expects NAME=VALUE"),
         (["run", "sphere-array", "--backend", "echo", "--resolution", "-1"], "--resolution must be a positive"),
-        (["run", "pipe", "--backend", "echo"], "backend 'echo' does not run case 'pipe'"),
+        (["run", "pipe", "--backend", "echo"], "backend 'echo' does not run case 'pipe'; it runs: sphere-array"),
         (["run", "sphere-array"], "--backend"),
         (["frobnicate"], "invalid choice"),
     ],

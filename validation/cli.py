@@ -163,7 +163,8 @@ def _run(args: argparse.Namespace) -> int:
     except ValueError as error:
         raise UsageError(str(error)) from None
     if not supports(backend, case):
-        raise UsageError(f"backend {backend.name!r} does not run case {case.cli_name!r}")
+        runs = ", ".join(sorted(cls.cli_name for cls in backend.cases))
+        raise UsageError(f"backend {backend.name!r} does not run case {case.cli_name!r}; it runs: {runs}")
     resolution = _resolution(args.resolution, backend, case)
     reason = unavailable_reason(backend)
     if reason:
