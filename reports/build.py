@@ -81,7 +81,7 @@ from validation.backends import BACKENDS, supports, unavailable_reason  # noqa: 
 from validation.cache import code_version, default_cache_dir, git_commit  # noqa: E402
 from validation.campaign import LOG_NAME, THREADS_PER_RUN, campaign_executor, campaign_log, run_campaign  # noqa: E402
 from validation.cases import CASES, Case, PackedBed, Pipe, PlanePoiseuille, RectangularDuct, SphereArray  # noqa: E402
-from validation.claims import Claim, evaluate_claims  # noqa: E402
+from validation.claims import Claim, case_of_row, evaluate_claims  # noqa: E402
 from validation.study.claims import claims_for_tier  # noqa: E402
 from validation.study.instances import (  # noqa: E402
     BED_STUDY,
@@ -398,7 +398,7 @@ def claim_figure(claim: Claim, table: pd.DataFrame, titles: Sequence[str]) -> st
     if rows.empty or not claim.quantity:
         return None
     try:
-        series = {(figures.case_of_row(row), row["backend"]) for _, row in rows.iterrows()}
+        series = {(case_of_row(row), row["backend"]) for _, row in rows.iterrows()}
     except (KeyError, TypeError, ValueError):  # a case that cannot be rebuilt: no figure, the runs still link
         return None
     if len(series) == 1:

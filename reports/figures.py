@@ -9,7 +9,6 @@ are resolved, each backend's marker) are shared by the three.
 
 from __future__ import annotations
 
-import dataclasses
 from typing import Any
 
 import matplotlib
@@ -20,8 +19,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from validation.cases import CASES  # noqa: E402
-from validation.claims import observed_order  # noqa: E402
+from validation.claims import case_of_row, observed_order  # noqa: E402
 from validation.references import reference_values  # noqa: E402
 from validation.study.instances import SEED_SPHERE  # noqa: E402
 
@@ -29,7 +27,6 @@ __all__ = [
     "BACKEND_COLOURS",
     "BACKEND_MARKERS",
     "REFERENCE_KEYS",
-    "case_of_row",
     "channel_profile_figure",
     "convergence_figures",
     "convergence_series",
@@ -94,21 +91,6 @@ def plot_points(plot: Any, x: Any, y: Any, marker: str, resolved: np.ndarray, la
         if keep.any():
             extra = {} if face is None else {"mfc": face}
             plot(x[keep], y[keep], marker, label=f"{label}, {kind}", **style, **extra)
-
-
-def case_of_row(row: pd.Series) -> Any:
-    """Rebuild the case of a table row from its ``param_*`` columns."""
-    cls = CASES[row["case"]]
-    params = {}
-    for field in dataclasses.fields(cls):
-        value = row[f"param_{field.name}"]
-        value = value.item() if isinstance(value, np.generic) else value
-        if field.type in ("int", int):  # a column holding NaN for other cases is float
-            value = int(value)
-        elif field.type in ("str", str) and not isinstance(value, str):  # "" comes back from a CSV as NaN
-            value = "" if pd.isna(value) else str(value)
-        params[field.name] = value
-    return cls(**params)
 
 
 def row_label(row: pd.Series) -> str:

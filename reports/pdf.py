@@ -138,8 +138,8 @@ class _Heading(Paragraph):
 class _ReportDoc(BaseDocTemplate):
     """A4 portrait, one frame; headings report themselves to the TOC and the outline."""
 
-    def __init__(self, path: Path, footer: str, **kwargs) -> None:
-        super().__init__(str(path), pagesize=A4, leftMargin=_MARGIN, rightMargin=_MARGIN, topMargin=_MARGIN,
+    def __init__(self, target: io.BytesIO, footer: str, **kwargs) -> None:
+        super().__init__(target, pagesize=A4, leftMargin=_MARGIN, rightMargin=_MARGIN, topMargin=_MARGIN,
                          bottomMargin=_MARGIN + 4 * mm, **kwargs)
         self._footer = _plain(footer)
         frame = Frame(self.leftMargin, self.bottomMargin, self.width, self.height, id="body",
@@ -429,8 +429,11 @@ def write_pdf(path: Path, sections: Sequence[Section], *, title: str, subtitle: 
     to that anchor of ``sections`` (its row in the claims table). ``compress=False`` writes
     uncompressed page streams.
     Two passes (reportlab's ``multiBuild``) put the page numbers into the table of contents.
+    A document that cannot be typeset (a link to an anchor that no block defines raises
+    reportlab's ValueError naming it) writes nothing: it is built in memory, then written.
     """
-    doc = _ReportDoc(path, footer=f"{title}, {subtitle}", title=_plain(f"{title} ({subtitle})"),
+    buffer = io.BytesIO()
+    doc = _ReportDoc(buffer, footer=f"{title}, {subtitle}", title=_plain(f"{title} ({subtitle})"),
                      author="mpbed-vv", creator="mpbed-vv reports.pdf (reportlab)",
                      subject="verification and validation of creeping flow in micro-packed beds",
                      pageCompression=1 if compress else 0)
@@ -445,3 +448,4 @@ def write_pdf(path: Path, sections: Sequence[Section], *, title: str, subtitle: 
     story += [PageBreak(), Paragraph("Contents", styles["h1"]), contents, PageBreak()]
     story += _section_story(sections, doc.width, doc.height, styles)
     doc.multiBuild(story)
+    Path(path).write_bytes(buffer.getvalue())

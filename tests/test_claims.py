@@ -8,13 +8,14 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from validation.cases import SphereArray
-from validation.claims import Claim, evaluate_claims, judge, observed_order, select_runs
+from validation.cases import CASES, SphereArray
+from validation.claims import Claim, case_of_row, evaluate_claims, judge, observed_order, select_runs
 from validation.study import claims as claims_module
 from validation.study.claims import beds as bed_claims
 from validation.study.claims import lbm_study
 from validation.study.claims import reference_cases as case_claims
 from validation.study.instances import SEED_SPHERE
+from validation.tables import read_results, write_results
 
 
 def _row(case, backend, resolution, status="ok", error=None, **quantities):
@@ -54,6 +55,22 @@ def test_select_runs_matches_all_case_parameters():
     table = pd.DataFrame([_row(a, "fem", 8, K=1.0), _row(b, "fem", 8, K=2.0), _row(a, "sph", 8, K=3.0)])
     selected = select_runs(table, a, "fem")
     assert selected["K"].tolist() == [1.0]
+
+
+def test_every_case_comes_back_from_its_row_of_a_mixed_table_written_without_read_results(tmp_path):
+    # One table holding every case: a column that is NaN in other cases' rows is float
+    # (packing_seed), and a plain pd.read_csv gives NaN for the empty sphere file.
+    cases = [cls() for cls in CASES.values()]
+    table = pd.DataFrame([{"case": c.cli_name, "backend": "x", "resolution": 1.0,
+                           **{f"param_{k}": v for k, v in c.parameters().items()}} for c in cases])
+    main, _, _ = write_results(table, tmp_path / "results.csv")
+    read = pd.read_csv(main)
+    assert read["param_packing_seed"].dtype == float and read["param_sphere_centres_csv"].isna().any()
+    for case, (_, row) in zip(cases, read.iterrows(), strict=True):
+        back = case_of_row(row)
+        assert back == case
+        assert [type(v) for v in back.parameters().values()] == [type(v) for v in case.parameters().values()]
+        assert select_runs(read_results(main), back, "x").index.tolist() == [row.name]
 
 
 def test_fem_sphere_claim_uses_the_finest_successful_run(monkeypatch):

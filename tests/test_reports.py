@@ -711,6 +711,7 @@ def test_pdf_links_lead_to_destinations_and_a_link_to_none_is_refused(references
     orphan = TableBlock(("claim",), ((Inline((Link("nowhere", "figure-none"),)),),), title="t")
     with pytest.raises(ValueError, match="figure-none"):
         pdf.write_pdf(tmp_path / "orphan.pdf", [Section("s", [orphan])], title="t", subtitle="s")
+    assert not (tmp_path / "orphan.pdf").exists()  # no half-written file for a viewer to open
 
 
 def test_pdf_sets_the_wordiest_column_as_a_line_when_the_longest_words_do_not_fit(references):

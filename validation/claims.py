@@ -30,12 +30,12 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from validation.cases import Case
+from validation.cases import CASES, Case
 from validation.convergence import fit_order_loglog, spacing_from_counts
 from validation.references import reference_values
 
-__all__ = ["Claim", "convergence_claim", "evaluate_claims", "finest_claim", "finest_ok", "half_unit_of_last_digit",
-           "judge", "missing", "observed_order", "run_labels", "select_runs", "why_missing"]
+__all__ = ["Claim", "case_of_row", "convergence_claim", "evaluate_claims", "finest_claim", "finest_ok",
+           "half_unit_of_last_digit", "judge", "missing", "observed_order", "run_labels", "select_runs", "why_missing"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -131,6 +131,32 @@ def select_runs(table: pd.DataFrame, case: Case, backend: str) -> pd.DataFrame:
         else:
             mask &= table[column] == value
     return table[mask].sort_values("resolution")
+
+
+def case_of_row(row: pd.Series) -> Case:
+    """The case of a campaign table row, rebuilt from its ``case`` and ``param_<name>`` columns.
+
+    The inverse of :func:`select_runs`: ``select_runs(table, case_of_row(row), row["backend"])``
+    holds ``row``. An empty text parameter comes back as "" although a CSV read without
+    :func:`validation.tables.read_results` gives NaN; a whole number in a float column (NaN in
+    other cases' rows) becomes an int in the case itself (:class:`validation.cases.Case`).
+    KeyError for a case or column the table does not have.
+
+    >>> from validation.cases import SphereArray
+    >>> case = SphereArray(solid_fraction=0.2, re=0.01)
+    >>> row = pd.Series({"case": case.cli_name, **{f"param_{k}": v for k, v in case.parameters().items()}})
+    >>> case_of_row(row) == case
+    True
+    """
+    cls = CASES[row["case"]]
+    params = {}
+    for field in dataclasses.fields(cls):
+        value = row[f"param_{field.name}"]
+        value = value.item() if isinstance(value, np.generic) else value
+        if field.type in ("str", str) and not isinstance(value, str):
+            value = "" if pd.isna(value) else str(value)
+        params[field.name] = value
+    return cls(**params)
 
 
 def why_missing(rows: pd.DataFrame, backend: str, what: str) -> str:
