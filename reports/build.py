@@ -30,6 +30,7 @@ with their errors, claims "not evaluated"); it does not stop the build.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import datetime as dt
 import importlib.metadata
 import os
@@ -82,6 +83,7 @@ from validation.cache import code_version, default_cache_dir, git_commit  # noqa
 from validation.campaign import LOG_NAME, THREADS_PER_RUN, campaign_executor, campaign_log, run_campaign  # noqa: E402
 from validation.cases import CASES, Case, PackedBed, Pipe, PlanePoiseuille, RectangularDuct, SphereArray  # noqa: E402
 from validation.claims import Claim, case_of_row, evaluate_claims  # noqa: E402
+from validation.preflight import UsageError  # noqa: E402
 from validation.study.claims import claims_for_tier  # noqa: E402
 from validation.study.instances import (  # noqa: E402
     BED_STUDY,
@@ -552,7 +554,9 @@ def build_report(tier: str = "quick", out: str | os.PathLike[str] = "out", cache
     ``table``: use this campaign table instead of running the tier (tests, re-rendering).
     ``command``: the command line to record in the provenance. ``threads_per_run``: see
     :func:`validation.campaign.run_campaign`. The campaign's runs are logged to
-    ``out/campaign.log``. Returns the paths written.
+    ``out/campaign.log``. Returns the paths written. :class:`validation.preflight.UsageError`
+    before any run if no scheduler answers at ``scheduler`` or the campaign refuses to start
+    (a spec it cannot run, a cache folder it cannot write while some run is not cached).
     """
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -561,9 +565,16 @@ def build_report(tier: str = "quick", out: str | os.PathLike[str] = "out", cache
     if table is None:
         specs = tier_specs(tier)
         paths["log"] = out_dir / LOG_NAME
-        with campaign_log(paths["log"]), campaign_executor(scheduler, workers) as executor:
-            table = ran = run_campaign(specs, executor=executor, cache_dir=cache_dir, progress=progress,
-                                       threads_per_run=threads_per_run)
+        with campaign_log(paths["log"]), contextlib.ExitStack() as stack:
+            try:
+                executor = stack.enter_context(campaign_executor(scheduler, workers))
+            except (OSError, TimeoutError) as error:  # no scheduler answers at that address
+                raise UsageError(f"--scheduler {scheduler}: cannot connect: {error}") from None
+            try:
+                table = ran = run_campaign(specs, executor=executor, cache_dir=cache_dir, progress=progress,
+                                           threads_per_run=threads_per_run)
+            except ValueError as error:  # refused before any run: a spec, or a cache it cannot write
+                raise UsageError(str(error)) from None
     report = collect_report(table, tier)
     report.provenance["command"] = command or f"python -m reports.build --tier {tier} --out {out}"
     report.provenance["cache directory"] = str(Path(cache_dir) if cache_dir else default_cache_dir())
@@ -603,8 +614,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     command = shlex.join(["python", "-m", "reports.build", *(sys.argv[1:] if argv is None else argv)])
     threads = THREADS_PER_RUN if args.threads_per_run is None else args.threads_per_run
-    paths = build_report(args.tier, args.out, args.cache, args.scheduler, args.workers, command=command,
-                         threads_per_run=threads)
+    try:
+        paths = build_report(args.tier, args.out, args.cache, args.scheduler, args.workers, command=command,
+                             threads_per_run=threads)
+    except UsageError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
     for kind, path in paths.items():
         print(f"{kind}: {path}")
     return 0

@@ -367,6 +367,31 @@ def test_report_out_onto_a_file_exits_2_before_the_campaign(tmp_path, capsys, mo
     assert status == 2 and "--workers" in capsys.readouterr().err
 
 
+def test_report_with_an_unwritable_cache_or_no_scheduler_exits_2_before_any_run(fake, monkeypatch, tmp_path, capsys):
+    # Found only once the campaign starts: run_campaign probes the cache when some run is not
+    # cached, and a scheduler address is only known to be dead when the client connects.
+    from reports import build
+
+    _echo_tier(monkeypatch)
+    not_a_folder = tmp_path / "a-file"
+    not_a_folder.write_text("")
+    status = build.main(["--out", str(tmp_path / "out"), "--cache", str(not_a_folder), "--workers", "1"])
+    _, err = capsys.readouterr()
+    assert status == 2 and len(err.strip().splitlines()) == 1 and "cache" in err and str(not_a_folder) in err, err
+
+    @contextlib.contextmanager
+    def unreachable(scheduler, workers):
+        raise OSError(f"Timed out trying to connect to {scheduler} after 30 s")
+        yield
+
+    monkeypatch.setattr(build, "campaign_executor", unreachable)
+    status = build.main(["--out", str(tmp_path / "out"), "--cache", str(tmp_path / "cache"),
+                         "--scheduler", "tcp://10.0.0.1:8786"])
+    _, err = capsys.readouterr()
+    assert status == 2 and len(err.strip().splitlines()) == 1 and "--scheduler tcp://10.0.0.1:8786" in err, err
+    assert fake.calls == 0
+
+
 # --- 10. the exit-2 contract ---------------------------------------------------------------
 
 

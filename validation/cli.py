@@ -27,11 +27,9 @@ import sys
 from collections.abc import Sequence
 from typing import Any
 
+from validation.preflight import UsageError
+
 __all__ = ["main"]
-
-
-class UsageError(Exception):
-    """A mistake in the command line: reported on one line, exit status 2."""
 
 
 class _Parser(argparse.ArgumentParser):

@@ -3,7 +3,9 @@
 A campaign that can only fail at its end (an output folder that does not exist, a
 cache it cannot write, a scheduler address that is not one) must fail at its start
 instead, with one line naming the option. Each function returns the checked value or
-raises ValueError; the command line turns that into exit status 2.
+raises ValueError; the command line turns that into exit status 2. A mistake found only
+when the command starts (no scheduler answers at the address, the campaign refuses a run or
+cannot write its cache) is a :class:`UsageError`, which the command lines report the same way.
 """
 
 from __future__ import annotations
@@ -13,7 +15,11 @@ import re
 import tempfile
 from pathlib import Path
 
-__all__ = ["scheduler_address", "thread_count", "worker_count", "writable_directory", "writable_file"]
+__all__ = ["UsageError", "scheduler_address", "thread_count", "worker_count", "writable_directory", "writable_file"]
+
+
+class UsageError(Exception):
+    """A mistake in the command line: reported on one line, exit status 2."""
 
 
 def _reason(error: OSError) -> str:
