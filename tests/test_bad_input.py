@@ -280,19 +280,21 @@ def test_pool_workers_die_when_the_parent_is_killed(tmp_path):
         time.sleep(120)
     """))
     env = {**os.environ, "PYTHONPATH": str(REPO)}
-    parent = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, text=True, env=env, cwd=tmp_path)
-    try:
-        workers = [psutil.Process(int(p)) for p in parent.stdout.readline().split()]
-        assert len(workers) == 2
-        # the campaign's other child processes (besides its two workers) must end with it too
-        helpers = [c for c in psutil.Process(parent.pid).children() if c.pid not in {w.pid for w in workers}]
-        os.kill(parent.pid, signal.SIGKILL)
-        parent.wait(10)
-        _, alive = psutil.wait_procs(workers + helpers, timeout=10)
-        assert not alive, f"still running after the parent was killed: {alive}"
-    finally:
-        if parent.poll() is None:
-            parent.kill()
+    # Popen as a context manager closes its stdout pipe (else a ResourceWarning under -W error)
+    with subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, text=True, env=env,
+                          cwd=tmp_path) as parent:
+        try:
+            workers = [psutil.Process(int(p)) for p in parent.stdout.readline().split()]
+            assert len(workers) == 2
+            # the campaign's other child processes (besides its two workers) must end with it too
+            helpers = [c for c in psutil.Process(parent.pid).children() if c.pid not in {w.pid for w in workers}]
+            os.kill(parent.pid, signal.SIGKILL)
+            parent.wait(10)
+            _, alive = psutil.wait_procs(workers + helpers, timeout=10)
+            assert not alive, f"still running after the parent was killed: {alive}"
+        finally:
+            if parent.poll() is None:
+                parent.kill()
 
 
 def test_local_dask_cluster_workers_die_when_the_parent_is_killed(tmp_path):
@@ -315,24 +317,24 @@ def test_local_dask_cluster_workers_die_when_the_parent_is_killed(tmp_path):
             time.sleep(120)
     """))
     env = {**os.environ, "PYTHONPATH": str(REPO)}
-    parent = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
-                              text=True, env=env, cwd=tmp_path)
     children = []
-    try:
-        workers = [psutil.Process(int(p)) for p in parent.stdout.readline().split()]
-        assert len(workers) == 2
-        children = psutil.Process(parent.pid).children(recursive=True)  # the workers and any helper
-        assert {w.pid for w in workers} <= {c.pid for c in children}
-        os.kill(parent.pid, signal.SIGKILL)
-        parent.wait(10)
-        _, alive = psutil.wait_procs(children, timeout=20)
-        assert not alive, f"still running after the parent was killed: {alive}"
-    finally:
-        if parent.poll() is None:
-            parent.kill()
-        for child in children:  # a failed test leaves nothing running
-            with contextlib.suppress(psutil.NoSuchProcess):
-                child.kill()
+    with subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                          text=True, env=env, cwd=tmp_path) as parent:
+        try:
+            workers = [psutil.Process(int(p)) for p in parent.stdout.readline().split()]
+            assert len(workers) == 2
+            children = psutil.Process(parent.pid).children(recursive=True)  # the workers and any helper
+            assert {w.pid for w in workers} <= {c.pid for c in children}
+            os.kill(parent.pid, signal.SIGKILL)
+            parent.wait(10)
+            _, alive = psutil.wait_procs(children, timeout=20)
+            assert not alive, f"still running after the parent was killed: {alive}"
+        finally:
+            if parent.poll() is None:
+                parent.kill()
+            for child in children:  # a failed test leaves nothing running
+                with contextlib.suppress(psutil.NoSuchProcess):
+                    child.kill()
 
 
 # --- 9. no tracebacks for bad output folders, worker counts or scheduler addresses --------
