@@ -161,15 +161,30 @@ def test_require_raises_with_the_measured_values_unless_passed():
 @pytest.mark.parametrize("follows, expected", [("periodic", True), ("clift", False)])
 def test_figure3_claim_says_which_reference_the_sph_drag_follows(follows, expected):
     from validation.references import reference_values
+    from validation.study.instances import seed_re_sweep
 
     rows = []
-    for re in (0.01, 0.1, 1.0):
-        case = SphereArray(re=re)
+    for case in seed_re_sweep():
         refs = reference_values(case)
         cd = refs[f"drag_coefficient_{follows}"] * 1.03
-        rows.append(_row(case, "sph", 32, drag_coefficient=cd, K=cd * re / 24))
+        rows.append(_row(case, "sph", 32, drag_coefficient=cd, K=cd * case.re / 24))
     claim = case_claims.claim_sph_drag_follows_periodic_array(pd.DataFrame(rows))
     assert claim.passed is expected, claim.message()
+
+
+def test_figure3_claim_is_not_evaluated_on_part_of_the_sweep():
+    # The paper tier's sweep stopped after its first run: one Re decided the claim "over the sweep".
+    from validation.references import reference_values
+    from validation.study.instances import seed_re_sweep
+
+    sweep = seed_re_sweep()
+    rows = [_row(case, "sph", 32, drag_coefficient=reference_values(case)["drag_coefficient_periodic"])
+            for case in sweep[:1]]
+    rows += [_row(sweep[1], "sph", 32, status="error", error="killed"),
+             _row(sweep[2], "sph", 24, drag_coefficient=1.0)]  # another resolution: not the seed's
+    claim = case_claims.claim_sph_drag_follows_periodic_array(pd.DataFrame(rows))
+    assert claim.passed is None
+    assert "Re = 0.02, 0.05, 0.1, 0.2, 0.5, 1 (1 of 7 Re ran)" in claim.message(), claim.message()
 
 
 def _taylor_green_table(errors):

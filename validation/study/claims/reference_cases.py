@@ -31,7 +31,7 @@ from validation.claims import (
 )
 from validation.references import reference_values
 from validation.study.claims.lbm_study import LBM_NOTE, lbm_table_claim
-from validation.study.instances import SEED_SPH_RESOLUTION, SEED_SPHERE, STEADY_CHANNEL
+from validation.study.instances import SEED_SPH_RESOLUTION, SEED_SPHERE, STEADY_CHANNEL, seed_re_sweep
 
 __all__ = ["claim_fem_duct_flow_rate", "claim_fem_pipe_flow_rate", "claim_fem_poiseuille_flow_rate",
            "claim_fem_sphere_drag", "claim_lbm_poiseuille_order", "claim_lbm_sphere_drag",
@@ -85,31 +85,37 @@ def claim_sph_sphere_matches_fem(table: pd.DataFrame) -> Claim:
 
 
 def claim_sph_drag_follows_periodic_array(table: pd.DataFrame) -> Claim:
-    """Which reference the SPH C_d of the seed's Figure 3 follows: the periodic array or Clift."""
+    """Which reference the SPH C_d of the seed's Figure 3 follows: the periodic array or Clift.
+
+    Read on the SPH's runs of :func:`validation.study.instances.seed_re_sweep` at the seed's
+    resolution, every Re of it. A sweep with some Re missing or failed is not evaluated: the
+    statement is about the sweep, and the periodic-array reference is a Stokes-flow value
+    (its C_d is 24 K / Re) while the SPH at Re up to 1 carries inertia, which the lowest Re
+    alone does not probe.
+    """
     name = "sph-drag-follows-periodic-array"
     statement = ("Over the seed's Re sweep the SPH C_d of the periodic cell is closer to the periodic-array value "
                  "than to Clift's isolated-sphere correlation (docs/reference-facts.md: the seed's comparison mixes them)")
     source = "the measured ratio of the mean relative distances to Clift and to the periodic array must exceed 1"
-    rows = table[(table["backend"] == "sph") & (table["case"] == "sphere-array") & (table["status"] == "ok")] \
-        if not table.empty and "case" in table else table
-    if rows.empty or "drag_coefficient" not in rows:
-        return missing(name, statement, 0.0, source, "no successful sph sphere-array run", "at_least",
-                       quantity="drag_coefficient")
-    rows = _at_resolution(rows, SEED_SPH_RESOLUTION)
-    read = {"quantity": "drag_coefficient", "runs": run_labels(rows)}
+    sweep = seed_re_sweep()
+    selected = {case.re: _at_resolution(select_runs(table, case, "sph"), SEED_SPH_RESOLUTION) for case in sweep}
+    read = {"quantity": "drag_coefficient", "runs": run_labels(*selected.values())}
+    ok = {re: rows[rows["status"] == "ok"] for re, rows in selected.items() if not rows.empty}
+    absent = [re for re in selected if re not in ok or ok[re].empty or "drag_coefficient" not in ok[re]]
+    if absent:
+        return missing(name, statement, 0.0, source,
+                       f"no successful sph run of the seed cell at {SEED_SPH_RESOLUTION:g} across at Re = "
+                       + ", ".join(f"{re:g}" for re in absent) + f" ({len(sweep) - len(absent)} of {len(sweep)} Re ran)",
+                       "at_least", **read)
     to_periodic, to_clift = [], []
-    for _, row in rows.iterrows():
-        case = SphereArray(solid_fraction=float(row["param_solid_fraction"]), re=float(row["param_re"]))
+    for case in sweep:
         refs = reference_values(case)
-        cd = float(row["drag_coefficient"])
+        cd = float(ok[case.re].iloc[-1]["drag_coefficient"])
         to_periodic.append(abs(cd / refs["drag_coefficient_periodic"] - 1))
         to_clift.append(abs(cd / refs["drag_coefficient_clift"] - 1))
-    if not to_periodic:
-        return missing(name, statement, 0.0, source, "no sph sphere-array run at the seed's resolution", "at_least",
-                       **read)
     ratio = float(np.mean(to_clift) / max(np.mean(to_periodic), 1e-300))
     return judge(name, statement, ratio, 1.0, 0.0, source, "at_least",
-                  note=f"{len(to_periodic)} Re values; mean distance to the periodic array "
+                  note=f"{len(sweep)} Re values; mean distance to the periodic array "
                        f"{np.mean(to_periodic):.3g}, to Clift {np.mean(to_clift):.3g}", **read)
 
 
