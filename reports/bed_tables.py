@@ -10,6 +10,7 @@ correlation, the columns named with their units), or ``None`` with nothing to ta
 from __future__ import annotations
 
 import dataclasses
+import math
 from typing import Any
 
 import numpy as np
@@ -39,6 +40,7 @@ __all__ = [
     "lbm_bed_convergence",
     "packing_ensembles",
     "packing_scatter_numbers",
+    "pore_smoothing_lengths",
 ]
 
 
@@ -328,13 +330,31 @@ def bed_backends_on_shared_packings(table: pd.DataFrame) -> pd.DataFrame | None:
     return pd.DataFrame(records) if records else None
 
 
+def pore_smoothing_lengths(porosity: float, particle_diameter_over_h: float) -> float:
+    """The pores of a bed in SPH smoothing lengths: x = eps / (1 - eps) d_p / h.
+
+    (2/3) eps / (1 - eps) d_p is a bed's hydraulic diameter (Bird, Stewart & Lightfoot,
+    the length behind the Ergun equation), so x is 3/2 of it over h. The SPH's excess over
+    the LBM's limit on the seed's beds falls with x over every run measured, whereas at a
+    fixed d_p / h it grows with D/dp, whose packings are denser
+    (docs/2026-12-17-sph-bed-sweep.md, "What sets the excess"). NaN where either input is.
+
+    >>> round(pore_smoothing_lengths(0.3762, 25.0), 2)  # the 11.6 case packing at 290 across
+    15.08
+    """
+    if not (0.0 < porosity < 1.0) or not math.isfinite(particle_diameter_over_h):
+        return float("nan")
+    return porosity / (1.0 - porosity) * particle_diameter_over_h
+
+
 def bed_sweep_convergence(table: pd.DataFrame) -> pd.DataFrame | None:
     """The SPH sweep's three finest levels per seed bed, against the LBM's finest on the same packing.
 
     One row per seed bed (validation.study.instances.paper_beds) with three or more SPH
     runs: their resolutions and k, Celik et al.'s study of the three finest
     (:func:`validation.convergence.convergence_study`: convergence type, observed order,
-    Richardson value, fine-grid GCI) and, where the LBM ran the bed, its finest k with the
+    Richardson value, fine-grid GCI), the finest run's pores in smoothing lengths,
+    :func:`pore_smoothing_lengths`, and, where the LBM ran the bed, its finest k with the
     ratios of the finest SPH run and of the Richardson value to it.  None without such beds.
 
     >>> from validation.study.instances import paper_beds
@@ -359,8 +379,11 @@ def bed_sweep_convergence(table: pd.DataFrame) -> pd.DataFrame | None:
             continue
         n = runs["resolution"].to_numpy(float)
         k = runs["permeability"].to_numpy(float)
+        finest = runs.iloc[-1]
         record = {"D/dp": bed.diameter_ratio, "SPH across": " / ".join(f"{v:g}" for v in n),
-                  "k_SPH finest [m^2]": k[-1]}
+                  "k_SPH finest [m^2]": k[-1],
+                  "x finest": pore_smoothing_lengths(float(finest.get("porosity", float("nan"))),
+                                                     float(finest.get("d_p_over_h", float("nan"))))}
         try:
             study = convergence_study(spacing_from_counts(n, 1), k)
         except ValueError as error:

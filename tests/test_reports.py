@@ -321,7 +321,8 @@ def test_the_sph_sweep_table_sets_each_bed_s_richardson_value_beside_the_lbm():
 
     bed = paper_beds()[1]
     k0 = 1.5e-12  # an exact second-order SPH sequence towards k0, the LBM 3 % above it
-    rows = [_row(bed, "sph", n, permeability=k0 * (1 + 500.0 / n**2)) for n in (32, 40, 60, 90)]
+    rows = [_row(bed, "sph", n, permeability=k0 * (1 + 500.0 / n**2), porosity=0.4, d_p_over_h=n / bed.diameter_ratio)
+            for n in (32, 40, 60, 90)]
     rows += [_row(bed, "lbm", 16, permeability=1.03 * k0), _row(paper_beds()[2], "sph", 46, permeability=3e-12)]
     report = build.collect_report(pd.DataFrame(rows), "paper")
     sweep = dict(report.tables)[bed_captions.BED_SWEEP_TITLE]
@@ -330,6 +331,7 @@ def test_the_sph_sweep_table_sets_each_bed_s_richardson_value_beside_the_lbm():
     assert row["SPH across"] == "40 / 60 / 90"  # the three finest
     assert row["Richardson / LBM"] == pytest.approx(1 / 1.03, rel=1e-9)
     assert row["SPH finest / LBM"] == pytest.approx((1 + 500.0 / 90**2) / 1.03, rel=1e-12)
+    assert row["x finest"] == pytest.approx(0.4 / 0.6 * 90 / bed.diameter_ratio, rel=1e-12)  # of the finest run
 
 
 def test_the_lbm_bed_study_table_gives_each_bed_its_levels_fit_and_band():
