@@ -113,9 +113,9 @@ BED_CAPTIONS = {
         "same packing (spheres whole). The finest SPH runs are what the claim sph-beds-resolved-k-vs-lbm "
         "judges; the Richardson values are where the SPH's own levels say it converges, to be read with "
         "their GCI. x finest: the finest run's pores in smoothing lengths, eps / (1 - eps) d_p / h, 3/2 of the "
-        "hydraulic diameter over h; the SPH's excess over the LBM falls with it on the seed's beds, which at a "
-        "fixed d_p / h hold fewer h in their pores as D/dp grows (docs/2026-12-17-sph-bed-sweep.md). Rows appear "
-        "only for beds with three SPH runs or more."),
+        "hydraulic diameter over h: the seed's packings get denser as D/dp grows, so at a fixed d_p / h their "
+        "pores hold fewer h, and at d_p = 15.4 h the SPH's excess over the LBM follows x rather than d_p / h "
+        "(docs/2026-12-17-sph-bed-sweep.md). Rows appear only for beds with three SPH runs or more."),
     LBM_BED_STUDY_TITLE: (
         f"Per seed bed (the case packings, 2.2 d_p, spheres whole, {_LBM_BED_WALL_WORDS}), the LBM's levels in "
         "voxels per d_p as the lattice realised them, k at each, and the uncertainty of the finest: with four "

@@ -334,10 +334,13 @@ def pore_smoothing_lengths(porosity: float, particle_diameter_over_h: float) -> 
     """The pores of a bed in SPH smoothing lengths: x = eps / (1 - eps) d_p / h.
 
     (2/3) eps / (1 - eps) d_p is a bed's hydraulic diameter (Bird, Stewart & Lightfoot,
-    the length behind the Ergun equation), so x is 3/2 of it over h. The SPH's excess over
-    the LBM's limit on the seed's beds falls with x over every run measured, whereas at a
-    fixed d_p / h it grows with D/dp, whose packings are denser
-    (docs/2026-12-17-sph-bed-sweep.md, "What sets the excess"). NaN where either input is.
+    the length behind the Ergun equation), so x is 3/2 of it over h. The seed's packings get
+    denser as D/dp grows, so at a fixed d_p / h their pores hold fewer h: at d_p = 15.4 h
+    the SPH's excess over the LBM's limit on five seed beds falls with x (+26 to +14 %),
+    where it spreads over 12 points against d_p / h; at 21.5-25 h the excesses (-1.4 to
+    +6.3 %) are of the size of the LBM limits' bands and x does not order them
+    (docs/2026-12-17-sph-bed-sweep.md, "What sets the excess" and after). NaN where either
+    input is.
 
     >>> round(pore_smoothing_lengths(0.3762, 25.0), 2)  # the 11.6 case packing at 290 across
     15.08
