@@ -172,6 +172,28 @@ def test_a_csv_bed_of_any_length_gets_a_lattice(tmp_path):
     np.testing.assert_allclose(geometry.spheres, [[*geometry.axis_xy, 5e-5, 2e-5], [*geometry.axis_xy, 5e-5 + 1.303e-4, 2e-5]])
 
 
+@pytest.mark.parametrize("diameter_ratio, across", [(5.2, 40), (7.5, 48)])
+def test_the_memory_estimate_counts_the_particles_a_bed_run_makes(diameter_ratio, across):
+    # validation.adapters.sph.bed_particles, against the simulation run_packed_bed builds
+    pytest.importorskip("spheropack")
+    import sph.setups
+    from validation.adapters.sph import bed_particles
+    from validation.beds.porosity import mean_porosity_foumeny
+    from validation.study.instances import paper_bed
+
+    case = paper_bed(diameter_ratio)
+    geometry = sph_bed_geometry(case, across)
+    sim = sph.setups.tube_segment(geometry.lattice.particles_across(geometry.tube_diameter), geometry.tube_diameter,
+                                  geometry.length, spheres=geometry.spheres, **bed_runs.BED_SPH_PARAMETERS)
+    fluid, dummies = bed_particles(case, across)
+    # the fluid is Foumeny's porosity of the tube: off by the packing's own porosity, and by the
+    # lattice's staircase, which at 40 across and more is under 2 % (5.2 at 32: 1.6 %, docs/2026-12-25-sph-bed-memory.md)
+    porosity_ratio = mean_porosity_foumeny(diameter_ratio) / geometry.packing.porosity()
+    assert fluid / sim.n_fluid == pytest.approx(porosity_ratio, rel=0.02)
+    # shells counted as if no two spheres touched: -4 / +3 % at 32-303 across on 5.2-15.1 (same note)
+    assert dummies / len(sim.walls.lattice_points) == pytest.approx(1.0, abs=0.06)
+
+
 # --- smoke run ---------------------------------------------------------------------------
 
 @pytest.mark.filterwarnings("ignore")

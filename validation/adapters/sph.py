@@ -24,6 +24,7 @@ from validation.adapters.progress import show_progress
 from validation.adapters.resources import check_memory, check_steps, largest_fitting_resolution
 from validation.adapters.sph_bed import BED_SPH_PARAMETERS, STEADY_TOLERANCE, run_packed_bed
 from validation.beds.geometry import SEED_PACKING_RESOLUTION, sph_lattice
+from validation.beds.porosity import mean_porosity_foumeny
 from validation.cases import Case, CylinderArray, PackedBed, Pipe, PlanePoiseuille, SphereArray, TaylorGreen
 from validation.resolution import Resolution, Runner, itself
 
@@ -274,7 +275,7 @@ MIN_RESOLUTION = 4
 _CHANNEL_PERIOD_CELLS = 12
 _PIPE_PERIOD_CELLS = 11
 
-#: Peak memory of a run = SPH_BASE_BYTES + lattice points x (SPH_BYTES_PER_POINT +
+#: Peak memory of a run = SPH_BASE_BYTES + points x (SPH_BYTES_PER_POINT +
 #: SPH_BYTES_PER_NEIGHBOUR x neighbours per point). The base is the interpreter with
 #: numpy, scipy and numba's compiled kernels (measured 0.20 GB); per point, the particle
 #: arrays, and per neighbour the neighbour lists and pair quantities. Measured here,
@@ -283,7 +284,12 @@ _PIPE_PERIOD_CELLS = 11
 #: neighbours within 3 h + skin at h = 1.5 L0) +286 MB, 3.18 kB per point; the sphere
 #: cell at 32 across (32,768 points, 421 neighbours) +373 MB, 11.4 kB per point. The two
 #: give 1.6 kB + 23.3 B per neighbour; rounded up by about 20 % (see
-#: validation.adapters.fem on why up).
+#: validation.adapters.fem on why up). A packed bed's points are its particles, not its
+#: box (:func:`bed_particles`): its fluid particles with their neighbours, its fixed
+#: dummies at SPH_BYTES_PER_POINT alone, since the neighbour lists have rows for the fluid
+#: only (sph.solver). On the seven bed runs of docs/2026-12-17-sph-bed-sweep.md, 0.40 to 1.38
+#: million fluid particles (3.2-10.3 GB peak) this gives 1.05-1.13 x the measured peak,
+#: where counting the box gave 2.4-2.7 x (docs/2026-12-25-sph-bed-memory.md).
 SPH_BASE_BYTES = 0.25e9
 SPH_BYTES_PER_POINT = 2000.0
 SPH_BYTES_PER_NEIGHBOUR = 28.0
@@ -319,7 +325,8 @@ def lattice_points(case: Case, n: int) -> float:
     """Lattice points of the SPH box at ``n`` particles across: fluid, wall and solid alike.
 
     Solid-wall bands (mirror or dummy particles) add one kernel support on each side of
-    a walled axis. An upper bound: particles inside the solids are counted.
+    a walled axis. An upper bound: particles inside the solids are counted. (A packed
+    bed's memory is estimated from its particles instead: :func:`bed_particles`.)
     """
     band = 2 * math.ceil(_cutoff_over_spacing(case))
     if isinstance(case, (SphereArray,)):
@@ -332,9 +339,47 @@ def lattice_points(case: Case, n: int) -> float:
         return float(n + band) * (n + band) * _PIPE_PERIOD_CELLS
     if isinstance(case, PackedBed):
         # the lattice sph_bed_geometry fits to the case's slice (validation.beds.geometry.sph_lattice)
-        lattice = sph_lattice(case.length_in_particle_diameters * case.particle_diameter, case.bed_diameter, n)
+        lattice = _bed_lattice(case, n)
         return float(lattice.cells_across + band) * (lattice.cells_across + band) * lattice.cells_along
     raise ValueError(f"the sph backend does not run case {case.cli_name!r}")
+
+
+def _bed_lattice(case: PackedBed, n: int):
+    return sph_lattice(case.length_in_particle_diameters * case.particle_diameter, case.bed_diameter, n)
+
+
+def bed_particles(case: PackedBed, n: int) -> tuple[float, float]:
+    """(fluid, dummy) particles of the SPH run of bed ``case`` at ``n`` across, estimated without its packing.
+
+    The box holds the tube over :func:`validation.beds.geometry.sph_lattice`'s cells along;
+    the fluid is Foumeny's mean porosity (seed eq 7) of the tube, and the spheres, as many
+    as fill the rest, d_p wide. The dummies (``sph.wall_models.DummyWalls``) fill the solids
+    to the kernel support plus half a spacing, b = (3 h + L0 / 2): a shell of that depth in
+    each sphere (the whole sphere where it is thinner) and an annulus outside the tube. The
+    shells are counted as if no two spheres touched, and the packing itself is not built
+    (that takes 15 s at D/d_p = 15.1, and a resolution search asks for dozens of estimates).
+    Against the particles that the case packings make at 32-303 across (D/d_p = 5.2-15.1,
+    docs/2026-12-25-sph-bed-memory.md): the fluid -7 / +8 %, as Foumeny's porosity differs
+    from the packings' (0.4158 against 0.4397 at 5.2, 0.3895 against 0.3594 at 15.1), and
+    the dummies -4 / +3 %.
+
+    >>> from validation.study.instances import paper_bed
+    >>> fluid, dummies = bed_particles(paper_bed(11.6), 290)  # the run made 1,367,986 and 1,593,931
+    >>> round(fluid / 1e6, 3), round(dummies / 1e6, 3)
+    (1.426, 1.561)
+    """
+    lattice = _bed_lattice(case, n)
+    spacing = lattice.spacing
+    along = float(lattice.cells_along)
+    tube_radius = 0.5 * case.bed_diameter / spacing  # in spacings, as every length below
+    sphere_radius = 0.5 * case.particle_diameter / spacing
+    porosity = mean_porosity_foumeny(case.diameter_ratio)
+    tube = math.pi * tube_radius**2 * along
+    band = 3.0 * _h_over_spacing(case) + 0.5
+    spheres = (1.0 - porosity) * tube / (4.0 / 3.0 * math.pi * sphere_radius**3)
+    shell = 4.0 / 3.0 * math.pi * (sphere_radius**3 - max(sphere_radius - band, 0.0) ** 3)
+    annulus = math.pi * ((tube_radius + band) ** 2 - tube_radius**2) * along
+    return porosity * tube, spheres * shell + annulus
 
 
 def estimate_steps(case: Case, resolution: float) -> float | None:
@@ -362,12 +407,21 @@ def estimate_memory_bytes(case: Case, resolution: float) -> float:
     """Estimated peak memory [bytes] of the SPH run of ``case`` at ``resolution``.
 
     See :data:`SPH_BASE_BYTES`; neighbours per point: the volume (area in 2D) of the
-    cut-off sphere in spacings.
+    cut-off sphere in spacings. The points are :func:`lattice_points`, a bed's its
+    particles (:func:`bed_particles`).
+
+    >>> from validation.study.instances import paper_bed
+    >>> round(estimate_memory_bytes(paper_bed(11.6), 290) / 1e9, 2)  # the run's peak: 10.29 GB
+    11.21
     """
     n = int(resolution)
     cutoff = _cutoff_over_spacing(case)
     neighbours = math.pi * cutoff**2 if case.dimension == 2 else 4.0 / 3.0 * math.pi * cutoff**3
-    return SPH_BASE_BYTES + lattice_points(case, n) * (SPH_BYTES_PER_POINT + SPH_BYTES_PER_NEIGHBOUR * neighbours)
+    per_fluid_point = SPH_BYTES_PER_POINT + SPH_BYTES_PER_NEIGHBOUR * neighbours
+    if isinstance(case, PackedBed):
+        fluid, dummies = bed_particles(case, n)
+        return SPH_BASE_BYTES + fluid * per_fluid_point + dummies * SPH_BYTES_PER_POINT
+    return SPH_BASE_BYTES + lattice_points(case, n) * per_fluid_point
 
 
 class SPHBackend:
