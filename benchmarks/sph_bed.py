@@ -6,7 +6,8 @@ runs the bed pipeline of the harness (validation.adapters.sph_bed.run_packed_bed
 steady state; with --body-forces N, N - 1 more and the Darcy fit through the origin) on one
 D/dp at n particles across the tube (the seed's L0 = 6.25 um in a 200 um tube is n = 32)
 and prints the particle count, the steps, the wall time, k, R^2 and k / Ergun, the
-peak memory per particle, the microseconds per particle-step of the steps and the wall
+peak memory per particle and the adapter's estimate over the peak
+(validation.adapters.sph.estimate_memory_bytes), the microseconds per particle-step of the steps and the wall
 time of each part (packing and lattice, set-up and relaxation, steps). ``--solver``
 picks how each run reaches its steady state (default the adapter's). The
 issue's target: one D/dp at the seed's Table 2 resolution, four velocities, to steady
@@ -85,6 +86,7 @@ import argparse
 import resource
 import time
 
+from validation.adapters.sph import estimate_memory_bytes
 from validation.adapters.sph_bed import STEADY_SOLVER, STEADY_SOLVERS, run_packed_bed
 from validation.cases import PackedBed
 from validation.study.instances import BED_SUPERFICIAL_VELOCITY
@@ -115,6 +117,8 @@ def main(argv=None):
     print(f"peak_rss_mib={peak / 2**20:.0f} bytes_per_particle={peak / record['n_particles']:.0f} "
           f"us_per_particle_step={1e6 * record['solve_wall_s'] / particle_steps:.2f} "
           f"mean_ppe_iterations={record['mean_ppe_iterations']:.1f} solver={record['steady_solver']}")
+    estimate = estimate_memory_bytes(case, args.n)
+    print(f"estimate_mib={estimate / 2**20:.0f} estimate_over_peak={estimate / peak:.3f}")
     print(f"geometry_s={record['geometry_wall_s']:.1f} setup_s={record['setup_wall_s']:.1f} "
           f"solve_s={record['solve_wall_s']:.1f}")
     print(f"wall_s={wall:.1f}")
