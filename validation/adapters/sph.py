@@ -250,13 +250,15 @@ RUNNERS: dict[type, Runner] = {
         run_packed_bed,
         Resolution("d_p_over_h", lambda case: 1.0 / (case.diameter_ratio * _h_over_spacing(case)),
                    15.38, "5 % of the FEM permeability on the same packing, whose 1 % shrunk spheres raise "
-                   "it ~11 %; against the LBM on whole spheres more than 5 % high (claims sph-bed-k-vs-lbm, "
+                   "it ~11 %; against the LBM's limit on whole spheres 14-26 % high at this threshold (five "
+                   "beds), within 3.0 % from d_p = 23 h (the three beds run there; claims sph-bed-k-vs-lbm, "
                    "sph-beds-resolved-k-vs-lbm say by how much)",
                    "the bed resolution study (validation.study.instances.BED_STUDY, claim sph-bed-k-vs-fem): "
                    "within 5 % of the FEM from 80 across D at D/dp = 5.2, d_p = 15.4 h "
                    "(docs/2026-12-13-sph-bed-runs.md, 'Resolution'); against the LBM: claims "
                    "sph-bed-k-vs-lbm (the same packing, docs/2026-12-17-lbm.md, 'The bed resolution study's 75 "
-                   "spheres') and sph-beds-resolved-k-vs-lbm (docs/2026-12-17-sph-bed-sweep.md)"),
+                   "spheres') and sph-beds-resolved-k-vs-lbm (docs/2026-12-17-sph-bed-sweep.md, 'What sets the "
+                   "excess' and 'The prediction's run, and one more at 13.1')"),
         seed_resolution=SEED_RESOLUTION),
 }
 
