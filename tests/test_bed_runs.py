@@ -190,7 +190,7 @@ def test_the_memory_estimate_counts_the_particles_a_bed_run_makes(diameter_ratio
     # lattice's staircase, which at 40 across and more is under 2 % (5.2 at 32: 1.6 %, docs/2026-12-25-sph-bed-memory.md)
     porosity_ratio = mean_porosity_foumeny(diameter_ratio) / geometry.packing.porosity()
     assert fluid / sim.n_fluid == pytest.approx(porosity_ratio, rel=0.02)
-    # shells counted as if no two spheres touched: -4 / +3 % at 32-303 across on 5.2-15.1 (same note)
+    # shells counted as if no two spheres touched: -5 / +3 % at 32-349 across on 5.2-15.1 (same note)
     assert dummies / len(sim.walls.lattice_points) == pytest.approx(1.0, abs=0.06)
 
 

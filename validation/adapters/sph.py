@@ -251,7 +251,7 @@ RUNNERS: dict[type, Runner] = {
         Resolution("d_p_over_h", lambda case: 1.0 / (case.diameter_ratio * _h_over_spacing(case)),
                    15.38, "5 % of the FEM permeability on the same packing, whose 1 % shrunk spheres raise "
                    "it ~11 %; against the LBM's limit on whole spheres 14-26 % high at this threshold (five "
-                   "beds), within 3.0 % from d_p = 23 h (the three beds run there; claims sph-bed-k-vs-lbm, "
+                   "beds), within 4.6 % from d_p = 23 h (the four beds run there; claims sph-bed-k-vs-lbm, "
                    "sph-beds-resolved-k-vs-lbm say by how much)",
                    "the bed resolution study (validation.study.instances.BED_STUDY, claim sph-bed-k-vs-fem): "
                    "within 5 % of the FEM from 80 across D at D/dp = 5.2, d_p = 15.4 h "
@@ -289,8 +289,8 @@ _PIPE_PERIOD_CELLS = 11
 #: validation.adapters.fem on why up). A packed bed's points are its particles, not its
 #: box (:func:`bed_particles`): its fluid particles with their neighbours, its fixed
 #: dummies at SPH_BYTES_PER_POINT alone, since the neighbour lists have rows for the fluid
-#: only (sph.solver). On the seven bed runs of docs/2026-12-17-sph-bed-sweep.md, 0.40 to 1.38
-#: million fluid particles (3.2-10.3 GB peak) this gives 1.05-1.13 x the measured peak,
+#: only (sph.solver). On the eight bed runs of docs/2026-12-17-sph-bed-sweep.md, 0.40 to 1.76
+#: million fluid particles (3.2-13.5 GB peak) this gives 1.05-1.13 x the measured peak,
 #: where counting the box gave 2.4-2.7 x (docs/2026-12-25-sph-bed-memory.md).
 SPH_BASE_BYTES = 0.25e9
 SPH_BYTES_PER_POINT = 2000.0
@@ -360,10 +360,10 @@ def bed_particles(case: PackedBed, n: int) -> tuple[float, float]:
     each sphere (the whole sphere where it is thinner) and an annulus outside the tube. The
     shells are counted as if no two spheres touched, and the packing itself is not built
     (that takes 15 s at D/d_p = 15.1, and a resolution search asks for dozens of estimates).
-    Against the particles that the case packings make at 32-303 across (D/d_p = 5.2-15.1,
+    Against the particles that the case packings make at 32-349 across (D/d_p = 5.2-15.1,
     docs/2026-12-25-sph-bed-memory.md): the fluid -7 / +8 %, as Foumeny's porosity differs
     from the packings' (0.4158 against 0.4397 at 5.2, 0.3895 against 0.3594 at 15.1), and
-    the dummies -4 / +3 %.
+    the dummies -5 / +3 %.
 
     >>> from validation.study.instances import paper_bed
     >>> fluid, dummies = bed_particles(paper_bed(11.6), 290)  # the run made 1,367,986 and 1,593,931
