@@ -307,7 +307,12 @@ def _cutoff_over_spacing(case: Case) -> float:
     """Neighbour cut-off (kernel support 3 h plus the Verlet skin) over the spacing at the start of a run."""
     from sph.parameters import SPHParameters
 
-    return (3.0 + SPHParameters.skin_over_h) * _h_over_spacing(case)
+    return _support_over_spacing(case) + SPHParameters.skin_over_h * _h_over_spacing(case)
+
+
+def _support_over_spacing(case: Case) -> float:
+    """The quintic kernel's support, 3 h, over the spacing."""
+    return 3.0 * _h_over_spacing(case)
 
 
 def minimum_resolution(case: Case) -> int:
@@ -327,8 +332,8 @@ def lattice_points(case: Case, n: int) -> float:
     """Lattice points of the SPH box at ``n`` particles across: fluid, wall and solid alike.
 
     Solid-wall bands (mirror or dummy particles) add one kernel support on each side of
-    a walled axis. An upper bound: particles inside the solids are counted. (A packed
-    bed's memory is estimated from its particles instead: :func:`bed_particles`.)
+    a walled axis. An upper bound: particles inside the solids are counted. A packed bed,
+    whose solids are most of its box, is counted by its particles instead: :func:`bed_particles`.
     """
     band = 2 * math.ceil(_cutoff_over_spacing(case))
     if isinstance(case, (SphereArray,)):
@@ -340,14 +345,8 @@ def lattice_points(case: Case, n: int) -> float:
     if isinstance(case, Pipe):
         return float(n + band) * (n + band) * _PIPE_PERIOD_CELLS
     if isinstance(case, PackedBed):
-        # the lattice sph_bed_geometry fits to the case's slice (validation.beds.geometry.sph_lattice)
-        lattice = _bed_lattice(case, n)
-        return float(lattice.cells_across + band) * (lattice.cells_across + band) * lattice.cells_along
+        raise ValueError("a packed bed is counted by its particles: bed_particles")
     raise ValueError(f"the sph backend does not run case {case.cli_name!r}")
-
-
-def _bed_lattice(case: PackedBed, n: int):
-    return sph_lattice(case.length_in_particle_diameters * case.particle_diameter, case.bed_diameter, n)
 
 
 def bed_particles(case: PackedBed, n: int) -> tuple[float, float]:
@@ -370,14 +369,15 @@ def bed_particles(case: PackedBed, n: int) -> tuple[float, float]:
     >>> round(fluid / 1e6, 3), round(dummies / 1e6, 3)
     (1.426, 1.561)
     """
-    lattice = _bed_lattice(case, n)
+    # the lattice sph_bed_geometry fits to the case's slice
+    lattice = sph_lattice(case.length_in_particle_diameters * case.particle_diameter, case.bed_diameter, n)
     spacing = lattice.spacing
     along = float(lattice.cells_along)
     tube_radius = 0.5 * case.bed_diameter / spacing  # in spacings, as every length below
     sphere_radius = 0.5 * case.particle_diameter / spacing
     porosity = mean_porosity_foumeny(case.diameter_ratio)
     tube = math.pi * tube_radius**2 * along
-    band = 3.0 * _h_over_spacing(case) + 0.5
+    band = _support_over_spacing(case) + 0.5
     spheres = (1.0 - porosity) * tube / (4.0 / 3.0 * math.pi * sphere_radius**3)
     shell = 4.0 / 3.0 * math.pi * (sphere_radius**3 - max(sphere_radius - band, 0.0) ** 3)
     annulus = math.pi * ((tube_radius + band) ** 2 - tube_radius**2) * along
