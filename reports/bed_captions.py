@@ -27,7 +27,7 @@ from reports.bed_tables import (
 from reports.figures import ok_runs
 from validation.adapters.lbm import BED_WALL
 from validation.study.claims.beds import LBM_BED_MAX_UNCERTAINTY
-from validation.study.instances import FEM_MESH_ERROR, FEM_SHRINK_EFFECT, SPH_BED_STATED_ACCURACY
+from validation.study.instances import FEM_MESH_ERROR, FEM_SHRINK_EFFECT, SPH_BED_STATED_ACCURACY, SPH_BED_THRESHOLD
 
 BED_PERMEABILITY_TITLE = "Packed-bed permeability against D/dp (seed Figs 6-7 redone)"
 
@@ -108,7 +108,7 @@ BED_CAPTIONS = {
         "26 %); the last column says whether each backend's permeabilities agree on that. Only the rows with "
         "resolved beds say what the correlations are worth; the others measure the backend's own error too."),
     BED_SWEEP_TITLE: (
-        "Per seed bed, the three finest SPH runs (the paper tier's resolved sweep: d_p >= 15.38 h and two "
+        f"Per seed bed, the three finest SPH runs (the paper tier's resolved sweep: d_p >= {SPH_BED_THRESHOLD:g} h and two "
         "coarser levels at ratio 1.5), Celik et al.'s (2008) study of them, and the LBM's finest run on the "
         "same packing (spheres whole). The finest SPH runs are what the claim sph-beds-resolved-k-vs-lbm "
         "judges; the Richardson values are where the SPH's own levels say it converges, to be read with "
@@ -149,8 +149,9 @@ BED_CAPTIONS = {
         "(8.8 d_p, validation.study.instances.long_packing_ensemble, D/dp up to 7.5) have rows of their own; with "
         "two levels on every packing, their limits are the two-level values alone."),
     BED_SHARED_TITLE: (
-        "Per packing that the LBM studied at four levels or more and the FEM or the resolved SPH (d_p >= 15.38 h) "
-        "ran too: the LBM's finest k, the band that its least-squares study puts around it (the table above) and "
+        "Per packing that the LBM studied at four levels or more and the FEM or the resolved SPH "
+        f"(d_p >= {SPH_BED_THRESHOLD:g} h) ran too: the LBM's finest k, the band that its least-squares study puts "
+        "around it (the table above) and "
         "its limit; the finest FEM over the LBM's finest, and without its shrink (over 1 + "
         f"{FEM_SHRINK_EFFECT:g}: its 1 % shrunk spheres raise k by about {100 * FEM_SHRINK_EFFECT:.0f} %, "
         "docs/2026-12-13-fem-bed.md); the finest resolved SPH over the LBM's finest. 'inside': within the errors' "

@@ -229,6 +229,14 @@ def run_taylor_green(case: TaylorGreen, resolution: float) -> dict[str, Any]:
 #: across the 200 um tube (Table 2), the lattice its bed slices are rounded to.
 SEED_RESOLUTION = SEED_PACKING_RESOLUTION
 
+#: The packed bed's resolution threshold, particle diameters over the smoothing length: where
+#: the bed resolution study came within BED_STATED_ACCURACY of the FEM on the same packing
+#: (80 across D at D/dp = 5.2; docs/2026-12-13-sph-bed-runs.md, "Resolution"). The claims,
+#: tiers and captions that speak of "resolved SPH" read it from here.
+BED_RESOLVED_D_P_OVER_H = 15.38
+#: The accuracy, relative, that the bed threshold states against its reference.
+BED_STATED_ACCURACY = 0.05
+
 #: How each case runs on this backend, when a run is resolved and what the seed used:
 #: the one table the backend's ``cases`` and default resolutions come from.
 RUNNERS: dict[type, Runner] = {
@@ -249,12 +257,13 @@ RUNNERS: dict[type, Runner] = {
     PackedBed: Runner(
         run_packed_bed,
         Resolution("d_p_over_h", lambda case: 1.0 / (case.diameter_ratio * _h_over_spacing(case)),
-                   15.38, "5 % of the FEM permeability on the same packing, whose 1 % shrunk spheres raise "
-                   "it ~11 %; against the LBM's limit on whole spheres 14-26 % high at this threshold (five "
+                   BED_RESOLVED_D_P_OVER_H,
+                   f"{100 * BED_STATED_ACCURACY:.0f} % of the FEM permeability on the same packing, whose 1 % shrunk "
+                   "spheres raise it ~11 %; against the LBM's limit on whole spheres 14-26 % high at this threshold (five "
                    "beds), within 4.6 % from d_p = 23 h (the four beds run there; claims sph-bed-k-vs-lbm, "
                    "sph-beds-resolved-k-vs-lbm say by how much)",
                    "the bed resolution study (validation.study.instances.BED_STUDY, claim sph-bed-k-vs-fem): "
-                   "within 5 % of the FEM from 80 across D at D/dp = 5.2, d_p = 15.4 h "
+                   f"within {100 * BED_STATED_ACCURACY:.0f} % of the FEM from 80 across D at D/dp = 5.2, d_p = 15.4 h "
                    "(docs/2026-12-13-sph-bed-runs.md, 'Resolution'); against the LBM: claims "
                    "sph-bed-k-vs-lbm (the same packing, docs/2026-12-17-lbm.md, 'The bed resolution study's 75 "
                    "spheres') and sph-beds-resolved-k-vs-lbm (docs/2026-12-17-sph-bed-sweep.md, 'What sets the "

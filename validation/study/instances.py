@@ -11,6 +11,8 @@ from __future__ import annotations
 import dataclasses
 import math
 
+from validation.adapters.sph import BED_RESOLVED_D_P_OVER_H as SPH_BED_THRESHOLD
+from validation.adapters.sph import BED_STATED_ACCURACY as SPH_BED_STATED_ACCURACY
 from validation.adapters.sph import RUNNERS as SPH_RUNNERS
 from validation.cases import PackedBed, PlanePoiseuille, SphereArray
 
@@ -49,6 +51,7 @@ __all__ = [
     "SEED_SPHERE",
     "SEED_SPH_RESOLUTION",
     "SPH_BED_STATED_ACCURACY",
+    "SPH_BED_THRESHOLD",
     "STEADY_CHANNEL",
     "long_beds",
     "long_packing_ensemble",
@@ -161,8 +164,6 @@ FEM_SHRINK_EFFECT = 0.11
 #: The FEM bed mesh's error, relative, as a lower bound (k too low: the gaps near the contacts keep
 #: adding flow as the mesh refines; docs/2026-12-13-fem-bed.md): the size the comparisons add for it.
 FEM_MESH_ERROR = 0.02
-#: The accuracy the SPH bed threshold d_p >= 15.38 h states (validation.adapters.sph, RUNNERS[PackedBed]).
-SPH_BED_STATED_ACCURACY = 0.05
 #: Voxels per d_p of the LBM on the bed resolution study (BED_STUDY), beside its SPH and FEM: four
 #: levels for the least-squares band, 12 to 32.  At 8 this lattice's porosity is 0.006 above the
 #: packing's (0.4371 against 0.4310, about 6 % in k at d ln k / d eps = 3 / eps + 2 / (1 - eps)), and
@@ -249,7 +250,7 @@ def paper_bed(diameter_ratio: float) -> PackedBed:
 
 
 #: Levels of the resolved SPH sweep over the seed's beds, as fractions of the resolution that
-#: reaches the bed threshold d_p >= 15.38 h (validation.adapters.sph, RUNNERS[PackedBed]): a
+#: reaches the bed threshold SPH_BED_THRESHOLD (validation.adapters.sph.BED_RESOLVED_D_P_OVER_H): a
 #: refinement ratio of 1.5 between levels, so that three levels give an observed order and a GCI
 #: (validation.convergence) with the finest at the threshold.
 SPH_BED_SWEEP_LEVELS = (1.0 / 2.25, 1.0 / 1.5, 1.0)

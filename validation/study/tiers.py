@@ -128,8 +128,9 @@ def paper_tier() -> list[TierEntry]:
         # and on the packings of FEM_BED_SWEEP_RATIOS at 3 elements per d_p (validation.study.instances):
         # a second estimate of k beside the SPH at the seed's resolution.
         TierEntry(tuple(b for b in paper_beds() if b.diameter_ratio in FEM_BED_SWEEP_RATIOS), ("fem",), (3.0,)),
-        # The resolved SPH sweep: every seed bed at d_p >= 15.38 h and two coarser levels (ratio 1.5), one body
-        # force each, for the observed order and GCI per bed (validation.study.instances.sph_bed_sweep_resolutions).
+        # The resolved SPH sweep: every seed bed at the bed threshold (SPH_BED_THRESHOLD) and two coarser levels
+        # (ratio 1.5), one body force each, for the observed order and GCI per bed
+        # (validation.study.instances.sph_bed_sweep_resolutions).
         *(TierEntry((bed,), ("sph",), sph_bed_sweep_resolutions(bed)) for bed in paper_beds()),
         # The resolution study of the SPH bed permeability on one packing, with the FEM on
         # the same packing (validation.study.claims.beds.claim_bed_sph_vs_fem).

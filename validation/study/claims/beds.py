@@ -30,6 +30,7 @@ from validation.study.instances import (
     QUICK_BED_RESOLUTION,
     SEED_BED_RESOLUTION,
     SPH_BED_STATED_ACCURACY,
+    SPH_BED_THRESHOLD,
     paper_beds,
 )
 
@@ -195,16 +196,23 @@ def _resolution_study_note(resolutions: np.ndarray, values: np.ndarray) -> str:
             f"GCI fine {study.gci_fine:.2g}")
 
 
+#: The SPH against the FEM on one bed packing: the SPH's 5 % and the FEM bed's estimated error (+11 % from its 1 %
+#: sphere shrink, >= 2 % from its mesh: docs/2026-12-13-fem-bed.md), added.
+_SPH_VS_FEM_BED_TOLERANCE = round(SPH_BED_STATED_ACCURACY + FEM_SHRINK_EFFECT + FEM_MESH_ERROR, 6)
+
+
 def claim_bed_sph_vs_fem(table: pd.DataFrame) -> Claim:
     """The SPH bed permeability at the finest resolution of its study against the FEM's."""
 
     name = "sph-bed-k-vs-fem"
     statement = ("SPH permeability of the D/dp = 5.2 study bed at the finest resolution of its study "
-                 f"(up to {max(BED_STUDY_RESOLUTIONS):g} particles across D) lies within 18 % of the FEM permeability "
-                 "of the same packing")
-    tolerance = 0.18
-    source = ("5 %: the seed's SPH accuracy on its sphere benchmark (Fig. 3); 13 %: the FEM bed's estimated "
-              "error (reference.bed: >= 2 % from the mesh, +11 % from the 1 % sphere shrink)")
+                 f"(up to {max(BED_STUDY_RESOLUTIONS):g} particles across D) lies within "
+                 f"{100 * _SPH_VS_FEM_BED_TOLERANCE:.0f} % of the FEM permeability of the same packing")
+    tolerance = _SPH_VS_FEM_BED_TOLERANCE
+    source = (f"{100 * SPH_BED_STATED_ACCURACY:.0f} %: the seed's SPH accuracy on its sphere benchmark (Fig. 3); "
+              f"{100 * (FEM_SHRINK_EFFECT + FEM_MESH_ERROR):.0f} %: the FEM bed's estimated error (reference.bed: "
+              f">= {100 * FEM_MESH_ERROR:.0f} % from the mesh, +{100 * FEM_SHRINK_EFFECT:.0f} % from the 1 % sphere "
+              "shrink)")
     rows = select_runs(table, BED_STUDY, "sph")
     ok = rows[rows["status"] == "ok"] if not rows.empty else rows
     if not ok.empty and "permeability" in ok:
@@ -225,17 +233,19 @@ def claim_bed_sph_vs_fem(table: pd.DataFrame) -> Claim:
 def claim_beds_resolved_sph_vs_fem(table: pd.DataFrame) -> Claim:
     """The resolved SPH sweep against the FEM on the same packings, wherever both exist.
 
-    The finest run of the sweep (d_p >= 15.38 h, :func:`validation.study.instances.sph_bed_sweep_resolutions`)
-    of each seed bed against the finest FEM run of the same case; measured: the ratio
-    k_SPH / k_FEM farthest from 1, with every bed's ratio in the note. Tolerance as for
-    the study bed (claim sph-bed-k-vs-fem): 5 % SPH, 13 % FEM.
+    The finest run of the sweep (d_p / h at least SPH_BED_THRESHOLD,
+    :func:`validation.study.instances.sph_bed_sweep_resolutions`) of each seed bed against the
+    finest FEM run of the same case; measured: the ratio k_SPH / k_FEM farthest from 1, with
+    every bed's ratio in the note. Tolerance as for the study bed (claim sph-bed-k-vs-fem):
+    5 % SPH, 13 % FEM.
     """
     name = "sph-beds-resolved-k-vs-fem"
-    statement = ("Resolved SPH (d_p >= 15.38 h) gives the FEM permeability of the same packing within 18 % at every "
-                 "seed bed the FEM reaches")
-    tolerance = 0.18
-    source = ("as sph-bed-k-vs-fem: 5 % the SPH's accuracy at the threshold (validation.adapters.sph, RUNNERS), 13 % "
-              "the FEM bed's estimated error (docs/2026-12-13-fem-bed.md)")
+    statement = (f"Resolved SPH (d_p >= {SPH_BED_THRESHOLD:g} h) gives the FEM permeability of the same packing within "
+                 f"{100 * _SPH_VS_FEM_BED_TOLERANCE:.0f} % at every seed bed the FEM reaches")
+    tolerance = _SPH_VS_FEM_BED_TOLERANCE
+    source = (f"as sph-bed-k-vs-fem: {100 * SPH_BED_STATED_ACCURACY:.0f} % the SPH's accuracy at the threshold "
+              f"(validation.adapters.sph, RUNNERS), {100 * (FEM_SHRINK_EFFECT + FEM_MESH_ERROR):.0f} % the FEM bed's "
+              "estimated error (docs/2026-12-13-fem-bed.md)")
     pairs, all_rows = [], []
     for bed in paper_beds():
         rows, sph = finest_ok(table, bed, "sph", "permeability")
@@ -270,8 +280,8 @@ def claim_beds_resolved_sph_vs_lbm(table: pd.DataFrame) -> Claim:
     limit, "The 5.2 bed at 48 voxels per d_p, on two more places".)
     """
     name = "sph-beds-resolved-k-vs-lbm"
-    statement = ("Resolved SPH (d_p >= 15.38 h) gives the permeability of the LBM at its finest on the same packing "
-                 f"(spheres whole) within {100 * SPH_BED_STATED_ACCURACY:.0f} % at every seed bed where both ran")
+    statement = (f"Resolved SPH (d_p >= {SPH_BED_THRESHOLD:g} h) gives the permeability of the LBM at its finest on the "
+                 f"same packing (spheres whole) within {100 * SPH_BED_STATED_ACCURACY:.0f} % at every seed bed where both ran")
     tolerance = SPH_BED_STATED_ACCURACY
     source = ("5 %: the accuracy the SPH bed threshold states (validation.adapters.sph, RUNNERS); nothing is added for "
               "the LBM: with Bouzidi walls its k falls monotonically with resolution (5.2: 8-48 voxels per d_p, 6.6: "
@@ -348,7 +358,7 @@ def claim_bed_sph_vs_lbm(table: pd.DataFrame) -> Claim:
     """The SPH bed permeability at the finest resolution of its study against the LBM's on the same spheres.
 
     The study bed (:data:`validation.study.instances.BED_STUDY`) is where the SPH bed
-    threshold d_p >= 15.38 h was read off, against the FEM (claim sph-bed-k-vs-fem), whose 1 %
+    threshold (SPH_BED_THRESHOLD) was read off, against the FEM (claim sph-bed-k-vs-fem), whose 1 %
     shrink raises its k by about 11 % (docs/2026-12-13-fem-bed.md). The LBM keeps the spheres
     whole; this claim holds the threshold's 5 % against it, as claim
     sph-beds-resolved-k-vs-lbm does on the sweep. With Bouzidi walls the LBM's k falls with
@@ -445,10 +455,10 @@ def claim_bed_sph_vs_lbm_uncertainty(table: pd.DataFrame) -> Claim:
 
 #: The largest least-squares uncertainty of an LBM bed permeability at which the claim
 #: lbm-beds-uncertainty counts a seed bed as bounded: the accuracy the SPH bed threshold states
-#: (5 %, validation.adapters.sph, RUNNERS[PackedBed]), since the LBM on the same packing is the
+#: (validation.adapters.sph.BED_STATED_ACCURACY), since the LBM on the same packing is the
 #: reference that threshold is judged against (claim sph-beds-resolved-k-vs-lbm); a reference
 #: less certain than the tolerance it judges cannot judge it.
-LBM_BED_MAX_UNCERTAINTY = 0.05
+LBM_BED_MAX_UNCERTAINTY = SPH_BED_STATED_ACCURACY
 
 
 #: Fewest LBM levels of a bed for its uncertainty: the least-squares fit needs four
