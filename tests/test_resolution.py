@@ -4,6 +4,7 @@ import math
 
 import pytest
 
+from validation.adapters.sph import BED_RESOLVED_D_P_OVER_H
 from validation.backends import BACKENDS, accuracy, seed_resolution
 from validation.cases import CASES, PackedBed, PlanePoiseuille, SphereArray
 from validation.cli import main
@@ -57,7 +58,8 @@ def test_cli_says_on_stderr_when_a_run_is_not_resolved_and_accepts_seed(capsys, 
                  "--resolution", "seed", "--json", "--no-cache"]) == 0
     err = capsys.readouterr().err
     assert seen["resolution"] == 32.0
-    assert "not resolved" in err and "--resolution 116 would be" in err
+    would_be = sph.default_resolution(PackedBed(diameter_ratio=7.5))
+    assert "not resolved" in err and f"--resolution {would_be:g} would be" in err
     assert main(["run", "sphere-array", "--backend", "fem", "--resolution", "seed"]) == 2
     assert "seed paper ran no sphere-array with fem" in capsys.readouterr().err
 
@@ -67,4 +69,4 @@ def test_list_says_what_each_default_is_and_why(capsys):
     out = capsys.readouterr().out
     assert out.count("default resolution, ") == sum(
         1 for cls in CASES.values() for backend in BACKENDS.values() if cls in backend.cases)
-    assert "d_p_over_h >= 15.38" in out and "--resolution seed" in out
+    assert f"d_p_over_h >= {BED_RESOLVED_D_P_OVER_H:g}" in out and "--resolution seed" in out
