@@ -111,11 +111,12 @@ BED_CAPTIONS = {
         f"Per seed bed, the three finest SPH runs (the paper tier's resolved sweep: d_p >= {SPH_BED_THRESHOLD:g} h and two "
         "coarser levels at ratio 1.5), Celik et al.'s (2008) study of them, and the LBM's finest run on the "
         "same packing (spheres whole). The finest SPH runs are what the claim sph-beds-resolved-k-vs-lbm "
-        "judges; the Richardson values are where the SPH's own levels say it converges, to be read with "
+        "judges, against the LBM's limit; the Richardson values are where the SPH's own levels say it converges, to be read with "
         "their GCI. x finest: the finest run's pores in smoothing lengths, eps / (1 - eps) d_p / h, 3/2 of the "
         "hydraulic diameter over h: the seed's packings get denser as D/dp grows, so at a fixed d_p / h their "
-        "pores hold fewer h, and at d_p = 15.4 h the SPH's excess over the LBM follows x rather than d_p / h "
-        "(docs/2026-12-17-sph-bed-sweep.md). Rows appear only for beds with three SPH runs or more."),
+        "pores hold fewer h, and at d_p = 15.4 h the SPH's excess over the LBM follows x rather than d_p / h; "
+        "at 23.1 h the excesses are of the size of the LBM limits' bands and neither measure orders "
+        "them (docs/2026-12-17-sph-bed-sweep.md). Rows appear only for beds with three SPH runs or more."),
     LBM_BED_STUDY_TITLE: (
         f"Per seed bed (the case packings, 2.2 d_p, spheres whole, {_LBM_BED_WALL_WORDS}), the LBM's levels in "
         "voxels per d_p as the lattice realised them, k at each, and the uncertainty of the finest: with four "
@@ -157,8 +158,8 @@ BED_CAPTIONS = {
         "docs/2026-12-13-fem-bed.md); the finest resolved SPH over the LBM's finest. 'inside': within the errors' "
         f"sizes added, the LBM's band plus {100 * FEM_MESH_ERROR:.0f} % for the FEM's mesh (a lower bound of its "
         f"error, k too low) or plus {100 * SPH_BED_STATED_ACCURACY:.0f} % for the SPH (the accuracy its resolution "
-        "threshold states). The claims lbm-bed-k-vs-fem, sph-bed-k-vs-lbm and sph-beds-resolved-k-vs-lbm judge "
-        "the same pairs with their own tolerances."),
+        "threshold states). The claims lbm-bed-k-vs-fem and sph-bed-k-vs-lbm judge the same pairs with their own "
+        "tolerances, and sph-beds-resolved-k-vs-lbm the resolved SPH against the LBM's limit."),
     BED_STUDY_TITLE: (
         "D/dp = 5.2, 3.25 d_p long (validation.study.instances.BED_STUDY): the same 75 spheres at every SPH "
         "resolution, in the FEM mesh (spheres shrunk by 1 %, which raises k by about 11 %: "

@@ -380,20 +380,23 @@ def test_the_resolved_sweep_claim_reads_only_resolved_sph_runs_beside_a_fem_run(
     assert bed_claims.claim_beds_resolved_sph_vs_fem(pd.DataFrame(rows)).passed is None
 
 
-def test_the_resolved_sweep_against_the_lbm_reads_its_finest_level_and_says_when_it_does_not_fall():
+def test_the_resolved_sweep_against_the_lbm_reads_the_lbm_limit_and_says_when_the_lbm_does_not_fall():
     from validation.study.instances import paper_beds
 
     beds = paper_beds()
-    rows = [_row(beds[0], "sph", 80, permeability=1.04e-12, resolved=True),
-            *(_row(beds[0], "lbm", n, permeability=k) for n, k in ((8, 1.2e-12), (12, 1.1e-12), (16, 1.0e-12))),
-            _row(beds[3], "sph", 116, permeability=0.9e-12, resolved=True),
-            _row(beds[3], "lbm", 16, permeability=1.0e-12)]  # one LBM level: not read
+    # a second-order LBM series 6.9 % above its limit of 1e-12 at 24 voxels per d_p, as the tier's 15.1 bed
+    lbm = [_row(beds[0], "lbm", n, permeability=1.0e-12 * (1 + 40.0 / n**2)) for n in (8, 12, 16, 24)]
+    rows = [_row(beds[0], "sph", 121, permeability=1.04e-12, resolved=True), *lbm,
+            _row(beds[3], "sph", 174, permeability=0.9e-12, resolved=True),
+            *(_row(beds[3], "lbm", n, permeability=1.0e-12) for n in (16, 24))]  # two LBM levels: not read
     claim = bed_claims.claim_beds_resolved_sph_vs_lbm(pd.DataFrame(rows))
-    assert claim.passed is True and claim.measured == pytest.approx(1.04)
+    assert claim.passed is True and claim.measured == pytest.approx(1.04, rel=1e-6)
+    assert "0.972 at 24 voxels per d_p" in claim.note and "D/dp = 7.5" not in claim.note
     assert "not falling" not in claim.note
-    rows[0]["permeability"] = 1.16e-12  # 16 % above, as measured at D/dp = 5.2
+    rows[0]["permeability"] = 1.0694e-12  # on the LBM's finest run, 6.9 % above its limit: outside
     assert bed_claims.claim_beds_resolved_sph_vs_lbm(pd.DataFrame(rows)).passed is False
-    rows[2]["permeability"] = 0.9e-12  # an LBM series that does not fall: said, as its reading then fails
+    rows[0]["permeability"] = 1.04e-12
+    rows[4]["permeability"] = 1.2e-12  # an LBM series that turns up at its finest: said
     assert "not falling with resolution at D/dp = 5.2" in bed_claims.claim_beds_resolved_sph_vs_lbm(
         pd.DataFrame(rows)).note
     rows[0]["resolved"] = False

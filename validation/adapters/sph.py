@@ -229,11 +229,14 @@ def run_taylor_green(case: TaylorGreen, resolution: float) -> dict[str, Any]:
 #: across the 200 um tube (Table 2), the lattice its bed slices are rounded to.
 SEED_RESOLUTION = SEED_PACKING_RESOLUTION
 
-#: The packed bed's resolution threshold, particle diameters over the smoothing length: where
-#: the bed resolution study came within BED_STATED_ACCURACY of the FEM on the same packing
-#: (80 across D at D/dp = 5.2; docs/2026-12-13-sph-bed-runs.md, "Resolution"). The claims,
+#: The packed bed's resolution threshold, particle diameters over the smoothing length: on the
+#: eight seed beds' case packings at ceil(23.1 D/dp) across, the SPH's k lies within
+#: BED_STATED_ACCURACY of the LBM's limit on the same spheres, whole (-0.9 to +4.6 %, the limits'
+#: own bands 1.4-5.4 %; docs/2026-12-17-sph-bed-sweep.md, "The eight seed beds at d_p = 23.1 h").
+#: Until 2026-12-25 it was 15.38, read off the bed resolution study against the FEM, whose 1 %
+#: shrunk spheres raise k by ~11 %; against the LBM the SPH is 13-31 % high there. The claims,
 #: tiers and captions that speak of "resolved SPH" read it from here.
-BED_RESOLVED_D_P_OVER_H = 15.38
+BED_RESOLVED_D_P_OVER_H = 23.1
 #: The accuracy, relative, that the bed threshold states against its reference.
 BED_STATED_ACCURACY = 0.05
 
@@ -258,16 +261,15 @@ RUNNERS: dict[type, Runner] = {
         run_packed_bed,
         Resolution("d_p_over_h", lambda case: 1.0 / (case.diameter_ratio * _h_over_spacing(case)),
                    BED_RESOLVED_D_P_OVER_H,
-                   f"{100 * BED_STATED_ACCURACY:.0f} % of the FEM permeability on the same packing, whose 1 % shrunk "
-                   "spheres raise it ~11 %; against the LBM's limit on whole spheres 14-26 % high at this threshold (five "
-                   "beds), within 4.6 % from d_p = 23 h (the four beds run there; claims sph-bed-k-vs-lbm, "
-                   "sph-beds-resolved-k-vs-lbm say by how much)",
-                   "the bed resolution study (validation.study.instances.BED_STUDY, claim sph-bed-k-vs-fem): "
-                   f"within {100 * BED_STATED_ACCURACY:.0f} % of the FEM from 80 across D at D/dp = 5.2, d_p = 15.4 h "
-                   "(docs/2026-12-13-sph-bed-runs.md, 'Resolution'); against the LBM: claims "
-                   "sph-bed-k-vs-lbm (the same packing, docs/2026-12-17-lbm.md, 'The bed resolution study's 75 "
-                   "spheres') and sph-beds-resolved-k-vs-lbm (docs/2026-12-17-sph-bed-sweep.md, 'What sets the "
-                   "excess' and 'The prediction's run, and one more at 13.1')"),
+                   f"{100 * BED_STATED_ACCURACY:.0f} % of the LBM's limit on the same packing (spheres whole): -0.9 "
+                   "to +4.6 % on the eight seed beds' case packings at this threshold, whose limits carry bands of "
+                   "1.4-5.4 % (claims sph-beds-resolved-k-vs-lbm and sph-bed-k-vs-lbm say by how much on a "
+                   "campaign's runs); at d_p = 15.4 h 13-31 % high",
+                   "the SPH on the eight seed beds' case packings at d_p = 23.1-23.3 h against the LBM's limits on "
+                   "the same packings (docs/2026-12-17-sph-bed-sweep.md, 'The eight seed beds at d_p = 23.1 h'; the "
+                   "limits: docs/2026-12-17-lbm.md, 'The fifth level at D/d_p = 5.8 and 15.1' and the sections it "
+                   "names); until 2026-12-25 15.38, from the bed resolution study against the FEM "
+                   "(docs/2026-12-13-sph-bed-runs.md, 'Resolution')"),
         seed_resolution=SEED_RESOLUTION),
 }
 

@@ -97,10 +97,11 @@ QUICK_BED_RESOLUTION = 24.0
 # 128: 445,713, 30 minutes and 3.2 GB on one thread; docs/2026-12-13-sph-bed-runs.md, "Resolution", and
 # docs/2026-12-17-sph-bed-sweep.md, "The study bed beyond 80 across"). 96-128 are where the SPH's k meets
 # the LBM's on these spheres (claim sph-bed-k-vs-lbm-within-uncertainty); 80 (d_p = 15.4 h) set the bed
-# threshold against the FEM. The packing is the case's (validation.beds.geometry.case_packing) and the SPH
-# fits its spacing to the slice; 3.25 dp = 125 um is a whole number of spacings D / n at every level (0.625 n)
-# and at least the 13 spacings the neighbour search needs at 24, so every level runs exactly the resolution
-# it names, on one box (75 spheres).
+# threshold of before, against the FEM (the threshold now: validation.adapters.sph.BED_RESOLVED_D_P_OVER_H).
+# The packing is the case's (validation.beds.geometry.case_packing) and the SPH fits its spacing to the
+# slice; 3.25 dp = 125 um is a whole number of spacings D / n at every level (0.625 n) and at least the 13
+# spacings the neighbour search needs at 24, so every level runs exactly the resolution it names, on one
+# box (75 spheres).
 BED_STUDY = PackedBed(diameter_ratio=5.2, superficial_velocity=BED_SUPERFICIAL_VELOCITY,
                       length_in_particle_diameters=3.25)
 BED_STUDY_RESOLUTIONS = (24.0, 32.0, 40.0, 48.0, 64.0, 80.0, 96.0, 112.0, 128.0)
@@ -260,9 +261,9 @@ def sph_bed_sweep_resolutions(case: PackedBed) -> tuple[float, ...]:
     """SPH particles across D of the resolved sweep's levels for ``case`` (:data:`SPH_BED_SWEEP_LEVELS`).
 
     >>> sph_bed_sweep_resolutions(PackedBed(diameter_ratio=5.2))
-    (36.0, 54.0, 80.0)
+    (54.0, 81.0, 121.0)
     >>> sph_bed_sweep_resolutions(PackedBed(diameter_ratio=15.1))
-    (104.0, 156.0, 233.0)
+    (156.0, 233.0, 349.0)
     """
     top = SPH_RUNNERS[PackedBed].resolution.resolution_for(case)
     return tuple(float(math.ceil(level * top - 1e-9)) for level in SPH_BED_SWEEP_LEVELS)

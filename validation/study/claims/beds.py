@@ -263,49 +263,51 @@ def claim_beds_resolved_sph_vs_fem(table: pd.DataFrame) -> Claim:
 
 
 def claim_beds_resolved_sph_vs_lbm(table: pd.DataFrame) -> Claim:
-    """The resolved SPH sweep against the LBM on the same packings, wherever both exist.
+    """The resolved SPH sweep against the LBM's limit on the same packings, wherever both exist.
 
     The FEM of claim sph-beds-resolved-k-vs-fem shrinks its spheres by 1 %, which raises its
-    k by ~11 % (docs/2026-12-13-fem-bed.md); the LBM keeps them whole, so it is the
-    reference the SPH's resolution threshold should have been set against. Measured: the
-    ratio k_SPH / k_LBM farthest from 1 over the seed beds with a resolved SPH run and at
-    least two LBM levels, the LBM at its finest. The LBM beds run with Bouzidi's walls
-    (validation.adapters.lbm.BED_WALL), whose k falls monotonically with resolution at
-    about second order at every level measured (D/dp = 5.2 at 8-48 voxels per d_p, 6.6 at
-    8-32: docs/2026-12-17-lbm.md, "Bouzidi walls on the beds"), so the finest run lies above
-    its limit (at 24 voxels per d_p 3.8 % above the 5.2 limit of 1.94e-12 m^2, on which the
-    half-way and Bouzidi series agree) and a ratio above 1 understates the SPH's excess; the
-    note names any series that does not fall, where that reading does not hold.  (The
-    half-way walls used before turned: their finest tier runs lay 3.7-3.9 % below the 5.2
-    limit, "The 5.2 bed at 48 voxels per d_p, on two more places".)
+    k by ~11 % (docs/2026-12-13-fem-bed.md); the LBM keeps them whole, and its limit is the
+    reference the SPH's bed threshold states its accuracy against
+    (validation.adapters.sph.BED_RESOLVED_D_P_OVER_H, read off the eight seed beds' runs
+    against the LBM's five-level limits; at the FEM's threshold of before, d_p = 15.4 h, the
+    SPH was 13-31 % above them). Measured: the ratio k_SPH / k_LBM,limit farthest from 1 over
+    the seed beds with a resolved SPH run and an LBM study of at least LBM_BED_MIN_LEVELS
+    levels (:func:`lbm_resolution_study`: Eca & Hoekstra's least squares), the SPH at its
+    finest. The note gives every bed's ratio to the limit and to the LBM's finest run, and
+    the limit's band. The LBM beds run with Bouzidi's walls (validation.adapters.lbm.BED_WALL),
+    whose k falls with resolution at about second order (docs/2026-12-17-lbm.md, "Bouzidi walls
+    on the beds"), so the finest run lies above the limit (3.4-6.9 % at 24 voxels per d_p) and a
+    ratio to it would read an SPH on the limit as 3-7 % low; the note names any series that does
+    not fall, whose limit is then no more than a fit.
     """
     name = "sph-beds-resolved-k-vs-lbm"
-    statement = (f"Resolved SPH (d_p >= {SPH_BED_THRESHOLD:g} h) gives the permeability of the LBM at its finest on the "
-                 f"same packing (spheres whole) within {100 * SPH_BED_STATED_ACCURACY:.0f} % at every seed bed where both ran")
+    statement = (f"Resolved SPH (d_p >= {SPH_BED_THRESHOLD:g} h) gives the LBM's extrapolated permeability on the same "
+                 f"packing (spheres whole) within {100 * SPH_BED_STATED_ACCURACY:.0f} % at every seed bed where both ran")
     tolerance = SPH_BED_STATED_ACCURACY
-    source = ("5 %: the accuracy the SPH bed threshold states (validation.adapters.sph, RUNNERS); nothing is added for "
-              "the LBM: with Bouzidi walls its k falls monotonically with resolution (5.2: 8-48 voxels per d_p, 6.6: "
-              "8-32), so its error can only make the measured excess smaller (the finest tier run lies ~4 % above the "
-              "5.2 limit: docs/2026-12-17-lbm.md, \"Bouzidi walls on the beds\")")
-    pairs, not_falling, all_rows = [], [], []
+    source = (f"{100 * SPH_BED_STATED_ACCURACY:.0f} %: the accuracy the SPH bed threshold states, against this limit "
+              "(validation.adapters.sph, RUNNERS); the limit's own band (Eca & Hoekstra's least squares over the "
+              "campaign's LBM levels) is in the note, not added: claim sph-bed-k-vs-lbm-uncertainty is the one that "
+              "combines the two backends' uncertainties")
+    beds, not_falling, all_rows = [], [], []
     for bed in paper_beds():
         rows, sph = finest_ok(table, bed, "sph", "permeability")
-        lbm_rows = select_runs(table, bed, "lbm")
+        lbm_rows, lbm = lbm_resolution_study(table, bed, "permeability", minimum=LBM_BED_MIN_LEVELS)
         all_rows += [rows, lbm_rows]
-        lbm_ok = lbm_rows[lbm_rows["status"] == "ok"] if not lbm_rows.empty else lbm_rows
-        if sph is None or not bool(sph.get("resolved")) or len(lbm_ok) < 2:
+        if sph is None or not bool(sph.get("resolved")) or lbm is None or lbm.band is None:
             continue
-        k_lbm = lbm_ok["permeability"].to_numpy(float)
-        if not np.all(np.diff(k_lbm) < 0.0):
+        if not np.all(np.diff(lbm.values) < 0.0):
             not_falling.append(f"{bed.diameter_ratio:g}")
-        pairs.append((bed.diameter_ratio, float(sph["permeability"]) / k_lbm[-1], float(lbm_ok["resolution"].iloc[-1])))
+        k_sph = float(sph["permeability"])
+        beds.append((bed.diameter_ratio, k_sph / lbm.extrapolated, k_sph / lbm.values[-1], lbm))
     read = {"quantity": "permeability", "runs": run_labels(*all_rows)}
-    if not pairs:
+    if not beds:
         return missing(name, statement, tolerance, source,
-                       "no seed bed has both a resolved SPH run and two LBM levels in the campaign", **read)
-    worst = max(pairs, key=lambda pair: abs(pair[1] - 1.0))
-    note = "k_SPH / k_LBM: " + ", ".join(f"{ratio:.3f} at D/dp = {r:g} (LBM {n:g} voxels per d_p)"
-                                        for r, ratio, n in pairs)
+                       f"no seed bed has both a resolved SPH run and {LBM_BED_MIN_LEVELS} LBM levels with a band in "
+                       "the campaign", **read)
+    worst = max(beds, key=lambda bed: abs(bed[1] - 1.0))
+    note = "k_SPH / k_LBM limit (band; / LBM finest): " + ", ".join(
+        f"{to_limit:.3f} at D/dp = {r:g} ({lbm.band:.1%}; {to_finest:.3f} at {lbm.resolutions[-1]:g} voxels per d_p)"
+        for r, to_limit, to_finest, lbm in beds)
     if not_falling:
         note += f"; LBM k not falling with resolution at D/dp = {', '.join(not_falling)}"
     return judge(name, statement, worst[1], 1.0, tolerance, source, note=note, **read)
@@ -358,9 +360,10 @@ def claim_bed_sph_vs_lbm(table: pd.DataFrame) -> Claim:
     """The SPH bed permeability at the finest resolution of its study against the LBM's on the same spheres.
 
     The study bed (:data:`validation.study.instances.BED_STUDY`) is where the SPH bed
-    threshold (SPH_BED_THRESHOLD) was read off, against the FEM (claim sph-bed-k-vs-fem), whose 1 %
-    shrink raises its k by about 11 % (docs/2026-12-13-fem-bed.md). The LBM keeps the spheres
-    whole; this claim holds the threshold's 5 % against it, as claim
+    threshold was first read off, at d_p = 15.4 h against the FEM (claim sph-bed-k-vs-fem), whose
+    1 % shrink raises its k by about 11 % (docs/2026-12-13-fem-bed.md). The LBM keeps the spheres
+    whole, and the threshold now stands on it (SPH_BED_THRESHOLD); this claim holds the threshold's
+    5 % against it on the study bed's finest run, as claim
     sph-beds-resolved-k-vs-lbm does on the sweep. With Bouzidi walls the LBM's k falls with
     resolution, so its finest run lies above its limit and a ratio above 1 understates the
     SPH's excess; the note names the LBM's series where it does not fall.
@@ -370,10 +373,10 @@ def claim_bed_sph_vs_lbm(table: pd.DataFrame) -> Claim:
                  f"{max(BED_STUDY_RESOLUTIONS):g} particles across D) lies within {100 * SPH_BED_STATED_ACCURACY:.0f} % "
                  "of the LBM's finest on the same 75 spheres (spheres whole)")
     tolerance = SPH_BED_STATED_ACCURACY
-    source = ("5 %: the accuracy the SPH bed threshold states (validation.adapters.sph, RUNNERS), set on this bed "
-              "against the FEM; nothing is added for the LBM, whose Bouzidi series falls with resolution, so that "
-              "its error can only make the measured excess smaller (docs/2026-12-17-lbm.md, \"Bouzidi walls on the "
-              "beds\")")
+    source = ("5 %: the accuracy the SPH bed threshold states (validation.adapters.sph, RUNNERS), against the "
+              "LBM's limit on the seed beds' case packings; nothing is added for the LBM, whose Bouzidi series falls "
+              "with resolution, so that its error can only make an SPH excess smaller (docs/2026-12-17-lbm.md, "
+              "\"Bouzidi walls on the beds\")")
     rows, sph = finest_ok(table, BED_STUDY, "sph", "permeability")
     lbm_rows, lbm = finest_ok(table, BED_STUDY, "lbm", "permeability")
     read = {"quantity": "permeability", "runs": run_labels(rows, lbm_rows)}
