@@ -108,11 +108,12 @@ BED_CAPTIONS = {
         "26 %); the last column says whether each backend's permeabilities agree on that. Only the rows with "
         "resolved beds say what the correlations are worth; the others measure the backend's own error too."),
     BED_SWEEP_TITLE: (
-        f"Per seed bed, the three finest SPH runs (the paper tier's resolved sweep: d_p >= {SPH_BED_THRESHOLD:g} h and two "
-        "coarser levels at ratio 1.5), Celik et al.'s (2008) study of them, and the LBM's finest run on the "
-        "same packing (spheres whole). The finest SPH runs are what the claim sph-beds-resolved-k-vs-lbm "
-        "judges, against the LBM's limit; the Richardson values are where the SPH's own levels say it converges, to be read with "
-        "their GCI. x finest: the finest run's pores in smoothing lengths, eps / (1 - eps) d_p / h, 3/2 of the "
+        "Per seed bed, the three finest SPH runs (the paper tier's resolved sweep: "
+        f"d_p >= {SPH_BED_THRESHOLD:g} h and two coarser levels at ratio 1.5), Celik et al.'s (2008) study of "
+        "them, and the LBM's finest run on the same packing (spheres whole). The finest SPH runs are what the "
+        "claim sph-beds-resolved-k-vs-lbm judges, against the LBM's limit; the Richardson values are where the "
+        "SPH's own levels say it converges, to be read with their GCI. x finest: the finest run's pores in "
+        "smoothing lengths, eps / (1 - eps) d_p / h, 3/2 of the "
         "hydraulic diameter over h: the seed's packings get denser as D/dp grows, so at a fixed d_p / h their "
         "pores hold fewer h, and at d_p = 15.4 h the SPH's excess over the LBM follows x rather than d_p / h; "
         "at 23.1 h the excesses are of the size of the LBM limits' bands and neither measure orders "

@@ -229,12 +229,9 @@ def run_taylor_green(case: TaylorGreen, resolution: float) -> dict[str, Any]:
 #: across the 200 um tube (Table 2), the lattice its bed slices are rounded to.
 SEED_RESOLUTION = SEED_PACKING_RESOLUTION
 
-#: The packed bed's resolution threshold, particle diameters over the smoothing length: on the
-#: eight seed beds' case packings at ceil(23.1 D/dp) across, the SPH's k lies within
-#: BED_STATED_ACCURACY of the LBM's limit on the same spheres, whole (-0.9 to +4.6 %, the limits'
-#: own bands 1.4-5.4 %; docs/2026-12-17-sph-bed-sweep.md, "The eight seed beds at d_p = 23.1 h").
-#: Until 2026-12-25 it was 15.38, read off the bed resolution study against the FEM, whose 1 %
-#: shrunk spheres raise k by ~11 %; against the LBM the SPH is 13-31 % high there. The claims,
+#: The packed bed's resolution threshold, particle diameters over the smoothing length, from
+#: which the SPH's k lies within BED_STATED_ACCURACY of the LBM's limit on the same spheres on
+#: every seed bed (what was measured, and where: the PackedBed Resolution below). The claims,
 #: tiers and captions that speak of "resolved SPH" read it from here.
 BED_RESOLVED_D_P_OVER_H = 23.1
 #: The accuracy, relative, that the bed threshold states against its reference.
