@@ -2,6 +2,7 @@
 correlations, for the seed's D/dp = 5.2, 10.4 and 15.1 (dp = 26.5 um, the seed's Fig 8).
 
     python benchmarks/packing.py [--quick] [--out DIR] [--seeds 1 2 3]
+    python benchmarks/packing.py --wall-order [--ratios 7.5 15.1] [--length 6] [--seeds 0 1 2]
 
 Columns: D/dp, L/dp, seed, sphere count, run time [s], mean porosity, porosity of the
 core farther than 2 dp from the wall, the Foumeny (seed eq 7), Benyahia-O'Neill
@@ -12,7 +13,15 @@ overlap and protrusion through the wall [dp] (negative: smallest gap), and the r
 difference of the profile from Mueller and from de Klerk (with the packing's core
 porosity as his eps_b) within 3 dp.  Lines starting with # give the same profile
 measures for the seed-averaged profiles and for the two correlations.  The
-correlations come from ``validation/porosity.py``.
+correlations come from ``validation/beds/porosity.py``.
+
+``--wall-order`` asks whether the wall ordering of the packings, stronger than Mueller's and
+de Klerk's, is the generator's: for each D/dp it packs the tube (``--length`` d_p, the
+seeds) jammed at three LS growth rates (0.02, the suite's; 0.3; 1) and unjammed at lower
+solid fractions (``random_packing(..., solid_fraction=...)``), and prints per variant the
+seed-averaged profile's features (annuli of d_p / 10, as ``benchmarks/bed_length.py``): mean
+and core porosity, first and second minimum (position, value) and the rms differences
+from Mueller and de Klerk within 3 d_p, then the minima of the two correlations.
 
 Prints one table row per packing and writes, per D/dp, a figure of the radial porosity
 profile beside Mueller (1992) and de Klerk (2003) to DIR (default
@@ -62,6 +71,12 @@ def core_porosity(packing, wall_distance):
 
 def profile_features(w, eps):
     """First minimum (position, value), second minimum position, damping distance [dp]."""
+    w_min1, eps_min1, w_min2, _, damping = profile_extremes(w, eps)
+    return w_min1, eps_min1, w_min2, damping
+
+
+def profile_extremes(w, eps):
+    """First minimum (position, value), second minimum (position, value), damping distance [dp]."""
 
     def extreme(lo, hi, fn):
         mask = (w >= lo) & (w <= hi)
@@ -71,7 +86,7 @@ def profile_features(w, eps):
         return float(w[k]), float(eps[k])
 
     w_min1, eps_min1 = extreme(0.2, 0.8, np.argmin)
-    w_min2, _ = extreme(1.2, 1.9, np.argmin)
+    w_min2, eps_min2 = extreme(1.2, 1.9, np.argmin)
     # damping distance: start of the first 1-dp window after which every 1-dp window
     # has a peak-to-peak oscillation below 0.1 (+-0.05 about its mean); windows must
     # end 0.3 dp short of the axis (tiny annuli, large sampling noise there)
@@ -84,7 +99,7 @@ def profile_features(w, eps):
         damping = float(starts[loud[-1] + 1])
     else:
         damping = float("inf")  # still oscillating at the last full window
-    return w_min1, eps_min1, w_min2, damping
+    return w_min1, eps_min1, w_min2, eps_min2, damping
 
 
 def run(cases, seeds, out):
@@ -168,12 +183,67 @@ def run(cases, seeds, out):
         print(f"# figure: {path}")
 
 
+#: The --wall-order variants: (label, keyword arguments of random_packing)
+WALL_ORDER_VARIANTS = (
+    ("jammed, growth 0.02", {}),
+    ("jammed, growth 0.3", {"growth_rate": 0.3}),
+    ("jammed, growth 1", {"growth_rate": 1.0}),
+    ("solid fraction 0.58", {"solid_fraction": 0.58}),
+    ("solid fraction 0.55", {"solid_fraction": 0.55}),
+    ("solid fraction 0.50", {"solid_fraction": 0.50}),
+)
+
+
+def wall_order(ratios, length_in_dp, seeds):
+    """Print the --wall-order table (see the module's docstring)."""
+    bin_width = 0.1 * PARTICLE_DIAMETER
+    print(f"{'D/dp':>5} {'variant':<22} {'eps':>6} {'core2dp':>7} {'w_min1':>6} {'eps_min1':>8} "
+          f"{'w_min2':>6} {'eps_min2':>8} {'rmsMue':>6} {'rmsKlk':>6} {'t[s]':>6}")
+    for d_ratio in ratios:
+        for label, options in WALL_ORDER_VARIANTS:
+            profiles, means, cores, elapsed = [], [], [], 0.0
+            for seed in seeds:
+                start = time.perf_counter()
+                packing = random_packing(d_ratio, PARTICLE_DIAMETER, length_in_dp * PARTICLE_DIAMETER, seed=seed,
+                                         **options)
+                elapsed += time.perf_counter() - start
+                packing.validate()
+                w, eps = radial_porosity_profile(packing, bin_width=bin_width)
+                w = w / PARTICLE_DIAMETER
+                profiles.append(eps)
+                means.append(packing.porosity())
+                cores.append(core_porosity(packing, 2.0 * PARTICLE_DIAMETER))
+            # equal tubes: the plain mean is the profile of the seeds' union
+            eps = np.mean(profiles, axis=0)
+            core = float(np.mean(cores))
+            w_min1, eps_min1, w_min2, eps_min2, _ = profile_extremes(w, eps)
+            near = w <= 3.0
+            rms_mueller = float(np.sqrt(np.mean((eps[near] - mueller_profile(w[near], d_ratio)) ** 2)))
+            rms_klerk = float(np.sqrt(np.mean((eps[near] - de_klerk_profile(w[near], core)) ** 2)))
+            print(f"{d_ratio:5.1f} {label:<22} {np.mean(means):6.4f} {core:7.4f} {w_min1:6.2f} {eps_min1:8.3f} "
+                  f"{w_min2:6.2f} {eps_min2:8.3f} {rms_mueller:6.3f} {rms_klerk:6.3f} {elapsed:6.1f}", flush=True)
+            if not options:
+                suite_core = core
+        # de Klerk leaves eps_b to the bed: here the core porosity of the suite's packings
+        for name, model in (("Mueller", mueller_profile(w, d_ratio)),
+                            (f"de Klerk, eps_b = {suite_core:.4f}", de_klerk_profile(w, suite_core))):
+            w_min1, eps_min1, w_min2, eps_min2, _ = profile_extremes(w, model)
+            print(f"# D/dp {d_ratio:g}, {name}: first minimum {eps_min1:.3f} at {w_min1:.2f} dp, "
+                  f"second {eps_min2:.3f} at {w_min2:.2f} dp", flush=True)
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="short tubes only (L = 2.2 dp and 4 dp)")
     parser.add_argument("--seeds", type=int, nargs="+", default=[1])
     parser.add_argument("--out", type=Path, default=Path("benchmark-results/packing"))
+    parser.add_argument("--wall-order", action="store_true", help="the wall-ordering study (see above)")
+    parser.add_argument("--ratios", type=float, nargs="+", default=[7.5, 15.1], help="D/dp of --wall-order")
+    parser.add_argument("--length", type=float, default=6.0, help="period of --wall-order's tubes [dp]")
     args = parser.parse_args(argv)
+    if args.wall_order:
+        wall_order(args.ratios, args.length, args.seeds)
+        return
     if args.quick:
         cases = [(5.2, [4.0]), (10.4, [2.2]), (15.1, [2.2])]
     else:

@@ -138,6 +138,9 @@ def test_packing_is_read_only():
         (dict(length=1e-6), "length"),
         (dict(seed=-1), "seed"),
         (dict(growth_rate=2.0), "growth_rate"),
+        (dict(solid_fraction=0.0), "solid_fraction"),
+        (dict(solid_fraction=0.7), "solid_fraction"),
+        (dict(solid_fraction=float("nan")), "solid_fraction"),
     ],
 )
 def test_random_packing_rejects_bad_parameters(kwargs, name):
@@ -168,6 +171,21 @@ def test_same_seed_same_packing_other_seed_other_packing():
     np.testing.assert_array_equal(first.centres, again.centres)
     np.testing.assert_array_equal(first.radii, again.radii)
     assert first.n_spheres != other.n_spheres or not np.array_equal(first.centres, other.centres)
+
+
+def test_a_packing_at_a_solid_fraction_has_the_sphere_count_nearest_it_and_no_overlap():
+    bed = random_packing(5.2, DP, 2.2 * DP, seed=0, solid_fraction=0.5)
+    sphere_share = (np.pi / 6.0 * DP**3) / bed.tube_volume
+    # the count is the nearest integer: the fraction is off by at most half a sphere's share
+    assert abs((1.0 - bed.porosity()) - 0.5) <= 0.5 * sphere_share
+    np.testing.assert_array_equal(bed.radii, 0.5 * DP)
+    bed.validate()
+
+
+def test_a_solid_fraction_the_tube_cannot_reach_says_where_it_jammed():
+    # this tube jams at a solid fraction of about 0.58 (its wall layer is loose); 0.64 is bulk RCP
+    with pytest.raises(ValueError, match=r"solid_fraction = 0.64: .* jammed at 0\.5"):
+        random_packing(5.2, DP, 2.2 * DP, seed=0, solid_fraction=0.64)
 
 
 def test_generated_bed_has_the_asked_geometry(bed_5_2):

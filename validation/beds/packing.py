@@ -301,6 +301,12 @@ def packing_from_csv(
     return packing
 
 
+#: Largest mean solid fraction :func:`random_packing` accepts as a target: the densest
+#: jammed packing of equal spheres that LS gives in bulk (0.634-0.650 over growth rates
+#: 0.3-0.001, by the documentation of ``spheropack.pack``).  A tube, with its looser wall
+#: layer, jams below it; a target the tube cannot reach raises ValueError.
+SOLID_FRACTION_MAX = 0.65
+
 #: Reduced pressure above which a Lubachevsky-Stillinger run counts as jammed (see
 #: :func:`random_packing`): at 1e12 the solid fraction is within about 1e-12 of jamming.
 JAMMED_REDUCED_PRESSURE = 1e12
@@ -312,6 +318,7 @@ def random_packing(
     length: float,
     seed: int,
     growth_rate: float = 0.02,
+    solid_fraction: float | None = None,
 ) -> Packing:
     """Jammed random packing of equal spheres in a tube periodic along its axis.
 
@@ -329,6 +336,12 @@ def random_packing(
         (spheropack's Gamma, 1e-3 <= growth_rate <= 1).  With the quasi-static jamming
         finish used here it changes little: core porosities 0.355-0.365 for 0.02, 0.3
         and 1 (measured, D/dp = 10.4, L = 10 dp, two seeds each).
+    solid_fraction : None (default) for a jammed packing.  A number in
+        (0, :data:`SOLID_FRACTION_MAX`] asks instead for the sphere count nearest that
+        mean solid fraction, grown by LS to diameter dp and stopped there, unjammed: a
+        hard-sphere configuration at a density below the tube's jamming one, for
+        studies of how the packing's structure depends on its density.  A value above
+        what the tube jams at raises ValueError.
 
     Method
     ------
@@ -344,6 +357,9 @@ def random_packing(
        and off the wall.  If d_J < 1, n is lowered by 0.5 % and the run repeated, up
        to 5 times.
     3. Scale to ``particle_diameter`` and move the axis to x = y = 0.
+
+    With ``solid_fraction``: ``n = round(solid_fraction * V_tube / V_sphere)`` points
+    grown by LS to diameter dp (spheropack's radius target); steps 1-2 are skipped.
 
     The result has no overlaps (LS is event-driven and exact) and every sphere inside
     the wall.
@@ -361,6 +377,8 @@ def random_packing(
         raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
     if not (math.isfinite(growth_rate) and 1e-3 <= growth_rate <= 1.0):
         raise ValueError(f"growth_rate must be in [1e-3, 1], got {growth_rate}")
+    if solid_fraction is not None and not (math.isfinite(solid_fraction) and 0.0 < solid_fraction <= SOLID_FRACTION_MAX):
+        raise ValueError(f"solid_fraction must be None or in (0, {SOLID_FRACTION_MAX}], got {solid_fraction}")
 
     length_in_dp = length / particle_diameter
     container = spheropack.Cylinder(diameter=d_ratio, length=length_in_dp)
@@ -396,17 +414,30 @@ def random_packing(
                 return partial
             raise
 
-    jammed = pack_until_jammed(n=n_first, seed=int(seeds[0]))
-    n = int(math.floor(0.995 * jammed.density * container.volume / sphere_volume))
-    for attempt in range(1, 7):
-        run = pack_until_jammed(n=n, seed=int(seeds[attempt]))
-        if float(np.min(run.radii)) >= 0.5:
-            break
-        n = int(n * 0.995)
+    if solid_fraction is None:
+        jammed = pack_until_jammed(n=n_first, seed=int(seeds[0]))
+        n = int(math.floor(0.995 * jammed.density * container.volume / sphere_volume))
+        for attempt in range(1, 7):
+            run = pack_until_jammed(n=n, seed=int(seeds[attempt]))
+            if float(np.min(run.radii)) >= 0.5:
+                break
+            n = int(n * 0.995)
+        else:
+            raise RuntimeError(
+                f"no packing of D/dp = {d_ratio}, L/dp = {length_in_dp} reached diameter dp after 6 runs"
+            )
     else:
-        raise RuntimeError(
-            f"no packing of D/dp = {d_ratio}, L/dp = {length_in_dp} reached diameter dp after 6 runs"
-        )
+        n = max(1, round(solid_fraction * container.volume / sphere_volume))
+        try:
+            # spheropack's default stop for a radius target, Pressure(1e6), ends the run
+            # if the spheres jam first; strict=True makes that an error
+            run = spheropack.pack(n=n, radii=0.5, container=container, growth_rate=growth_rate,
+                                  seed=int(seeds[0]), strict=True)
+        except spheropack.PackingError as error:
+            raise ValueError(
+                f"solid_fraction = {solid_fraction}: this tube (D/dp = {d_ratio}, L/dp = {length_in_dp:g}) "
+                f"jammed at {error.packing.density:.4f} before reaching it"
+            ) from error
     centres = np.array(run.positions, dtype=float)
     centres[:, 0] -= 0.5 * d_ratio
     centres[:, 1] -= 0.5 * d_ratio
@@ -415,7 +446,7 @@ def random_packing(
     # spheropack keeps positions in [0, L); the rescaling can round one onto L itself
     centres[:, 2] = np.mod(centres[:, 2], tube_length)
     centres[centres[:, 2] >= tube_length, 2] = 0.0
-    radii = np.full(n, 0.5 * particle_diameter)  # shrunk from the jammed radius d_J / 2 >= dp / 2
+    radii = np.full(n, 0.5 * particle_diameter)  # jammed runs: shrunk from d_J / 2 >= dp / 2
     return Packing(centres, radii, d_ratio * particle_diameter, tube_length)
 
 
