@@ -19,7 +19,8 @@ correlations come from ``validation/beds/porosity.py``.
 de Klerk's, is the generator's: for each D/dp it packs the tube (``--length`` d_p, the
 seeds) jammed at three LS growth rates (0.02, the suite's; 0.3; 1) and unjammed at lower
 solid fractions (``random_packing(..., solid_fraction=...)``), and prints per variant the
-seed-averaged profile's features (annuli of d_p / 10, as ``benchmarks/bed_length.py``): mean
+seed-averaged profile's features (annuli of d_p / 10, as ``benchmarks/bed_length.py``, or
+``--bin-width``): mean
 and core porosity, first and second minimum (position, value) and the rms differences
 from Mueller and de Klerk within 3 d_p, then the minima of the two correlations.
 
@@ -194,9 +195,9 @@ WALL_ORDER_VARIANTS = (
 )
 
 
-def wall_order(ratios, length_in_dp, seeds):
-    """Print the --wall-order table (see the module's docstring)."""
-    bin_width = 0.1 * PARTICLE_DIAMETER
+def wall_order(ratios, length_in_dp, seeds, bin_width_in_dp=0.1):
+    """Print the --wall-order table (see the module's docstring); annuli bin_width_in_dp d_p wide."""
+    bin_width = bin_width_in_dp * PARTICLE_DIAMETER
     print(f"{'D/dp':>5} {'variant':<22} {'eps':>6} {'core2dp':>7} {'w_min1':>6} {'eps_min1':>8} "
           f"{'w_min2':>6} {'eps_min2':>8} {'rmsMue':>6} {'rmsKlk':>6} {'t[s]':>6}")
     for d_ratio in ratios:
@@ -240,9 +241,10 @@ def main(argv=None):
     parser.add_argument("--wall-order", action="store_true", help="the wall-ordering study (see above)")
     parser.add_argument("--ratios", type=float, nargs="+", default=[7.5, 15.1], help="D/dp of --wall-order")
     parser.add_argument("--length", type=float, default=6.0, help="period of --wall-order's tubes [dp]")
+    parser.add_argument("--bin-width", type=float, default=0.1, help="annulus width of --wall-order's profiles [dp]")
     args = parser.parse_args(argv)
     if args.wall_order:
-        wall_order(args.ratios, args.length, args.seeds)
+        wall_order(args.ratios, args.length, args.seeds, args.bin_width)
         return
     if args.quick:
         cases = [(5.2, [4.0]), (10.4, [2.2]), (15.1, [2.2])]
