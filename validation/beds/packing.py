@@ -320,7 +320,7 @@ def random_packing(
     growth_rate: float = 0.02,
     solid_fraction: float | None = None,
 ) -> Packing:
-    """Jammed random packing of equal spheres in a tube periodic along its axis.
+    """Random packing of equal spheres in a tube periodic along its axis: jammed, or at a solid fraction.
 
     Parameters
     ----------
