@@ -70,6 +70,15 @@ def core_porosity(packing, wall_distance):
     return 1.0 - solid / (math.pi * radius**2 * packing.length)
 
 
+def rms_from_correlations(w, eps, d_ratio, bulk_porosity):
+    """Root-mean-square differences of a profile from Mueller's and from de Klerk's (eps_b =
+    bulk_porosity) within 3 dp of the wall, where the wall orders the spheres."""
+    near = w <= 3.0
+    rms = [float(np.sqrt(np.mean((eps[near] - model) ** 2)))
+           for model in (mueller_profile(w[near], d_ratio), de_klerk_profile(w[near], bulk_porosity))]
+    return rms[0], rms[1]
+
+
 def profile_features(w, eps):
     """First minimum (position, value), second minimum position, damping distance [dp]."""
     w_min1, eps_min1, w_min2, _, damping = profile_extremes(w, eps)
@@ -132,11 +141,7 @@ def run(cases, seeds, out):
             overlap = packing.max_overlap() / PARTICLE_DIAMETER
             reach = np.max(packing.radial_offsets() + packing.radii)
             wall = float(reach - 0.5 * packing.tube_diameter) / PARTICLE_DIAMETER
-            # root-mean-square difference of the profiles within 3 dp of the wall
-            near = w <= 3.0
-            rms_mueller = float(np.sqrt(np.mean((eps[near] - mueller_profile(w[near], d_ratio)) ** 2)))
-            klerk = de_klerk_profile(w[near], bulk)
-            rms_klerk = float(np.sqrt(np.mean((eps[near] - klerk) ** 2)))
+            rms_mueller, rms_klerk = rms_from_correlations(w, eps, d_ratio, bulk)
             print(
                 f"{d_ratio:5.1f} {length_in_dp:5.1f} {seed:4d} {packing.n_spheres:5d} {elapsed:6.1f} "
                 f"{packing.porosity():6.4f} {bulk:7.4f} {mean_porosity_foumeny(d_ratio):6.4f} "
@@ -218,9 +223,7 @@ def wall_order(ratios, length_in_dp, seeds, bin_width_in_dp=0.1):
             eps = np.mean(profiles, axis=0)
             core = float(np.mean(cores))
             w_min1, eps_min1, w_min2, eps_min2, _ = profile_extremes(w, eps)
-            near = w <= 3.0
-            rms_mueller = float(np.sqrt(np.mean((eps[near] - mueller_profile(w[near], d_ratio)) ** 2)))
-            rms_klerk = float(np.sqrt(np.mean((eps[near] - de_klerk_profile(w[near], core)) ** 2)))
+            rms_mueller, rms_klerk = rms_from_correlations(w, eps, d_ratio, core)
             print(f"{d_ratio:5.1f} {label:<22} {np.mean(means):6.4f} {core:7.4f} {w_min1:6.2f} {eps_min1:8.3f} "
                   f"{w_min2:6.2f} {eps_min2:8.3f} {rms_mueller:6.3f} {rms_klerk:6.3f} {elapsed:6.1f}", flush=True)
             if not options:

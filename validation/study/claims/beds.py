@@ -373,10 +373,10 @@ def claim_bed_sph_vs_lbm(table: pd.DataFrame) -> Claim:
                  f"{max(BED_STUDY_RESOLUTIONS):g} particles across D) lies within {100 * SPH_BED_STATED_ACCURACY:.0f} % "
                  "of the LBM's finest on the same 75 spheres (spheres whole)")
     tolerance = SPH_BED_STATED_ACCURACY
-    source = ("5 %: the accuracy the SPH bed threshold states (validation.adapters.sph, RUNNERS), against the "
-              "LBM's limit on the seed beds' case packings; nothing is added for the LBM, whose Bouzidi series falls "
-              "with resolution, so that its error can only make an SPH excess smaller (docs/2026-12-17-lbm.md, "
-              "\"Bouzidi walls on the beds\")")
+    source = (f"{100 * SPH_BED_STATED_ACCURACY:.0f} %: the accuracy the SPH bed threshold states (validation.adapters.sph, "
+              "RUNNERS), against the LBM's limit on the seed beds' case packings; nothing is added for the LBM, "
+              "whose Bouzidi series falls with resolution, so that its error can only make an SPH excess smaller "
+              "(docs/2026-12-17-lbm.md, \"Bouzidi walls on the beds\")")
     rows, sph = finest_ok(table, BED_STUDY, "sph", "permeability")
     lbm_rows, lbm = finest_ok(table, BED_STUDY, "lbm", "permeability")
     read = {"quantity": "permeability", "runs": run_labels(rows, lbm_rows)}
@@ -483,7 +483,8 @@ def claim_lbm_beds_uncertainty(table: pd.DataFrame) -> Claim:
     name = "lbm-beds-uncertainty"
     statement = (f"The LBM's resolution study bounds the permeability of every seed bed: the least-squares "
                  f"uncertainty of its finest run is at most {LBM_BED_MAX_UNCERTAINTY:.0%} at each D/dp")
-    source = ("5 %: the accuracy the SPH bed threshold states (validation.adapters.sph, RUNNERS), which the LBM on "
+    source = (f"{100 * LBM_BED_MAX_UNCERTAINTY:.0f} %: the accuracy the SPH bed threshold states (validation.adapters.sph, "
+              "RUNNERS), which the LBM on "
               "the same packing is the reference for (claim sph-beds-resolved-k-vs-lbm); least squares after "
               f"Eca & Hoekstra (2014), validation.convergence.least_squares_uncertainty ({LBM_NOTE})")
     studies, lacking, all_rows = [], [], []
