@@ -124,3 +124,36 @@ def test_the_gpu_target_says_what_is_missing(lbm_available, monkeypatch):
     monkeypatch.setitem(sys.modules, "cupy", None)  # an import of cupy now fails, as without it
     with pytest.raises(LBMUnavailable, match="GPU target needs cupy"):
         solve_lbm(solids, (0.0, 0.0), (1e-4, 1e-4), 1e-5, target="gpu")
+
+
+def test_a_second_step_of_a_box_reuses_its_kernel_and_gives_a_fresh_kernels_pdfs_to_the_bit(lbm_available):
+    # make_step keeps the fixed-size kernel of a box (threads, vector code) for the next
+    # step of the same box in the process: the code generation is skipped, nothing else
+    import reference.lbm.kernels as kernels
+
+    shape = (11, 7, 6)
+    start = 1e-3 * np.random.default_rng(5).standard_normal(tuple(n + 2 for n in shape) + (19,))
+
+    def run(params):
+        step = kernels.make_step(shape, 1, params)[0]
+        step.data_handling.cpu_arrays[step.pdf_array_name][...] = start
+        step.run(5)
+        return step, step.data_handling.cpu_arrays[step.pdf_array_name][1:-1, 1:-1, 1:-1].copy()
+
+    kernels._fixed_size_kernels.clear()
+    fresh, fresh_pdfs = run(PARAMS)
+    again, again_pdfs = run(PARAMS)
+    assert again.stream_collide_kernel is fresh.stream_collide_kernel
+    np.testing.assert_array_equal(again_pdfs, fresh_pdfs)
+    # the rates and the force stay parameters of the kept kernel
+    other = dict(PARAMS, omega_even=1.1, force_2=-1e-4)
+    kept, kept_pdfs = run(other)
+    kernels._fixed_size_kernels.clear()
+    rebuilt, rebuilt_pdfs = run(other)
+    assert kept.stream_collide_kernel is fresh.stream_collide_kernel
+    assert rebuilt.stream_collide_kernel is not fresh.stream_collide_kernel
+    assert np.abs(kept_pdfs - fresh_pdfs).max() > 1e-6
+    np.testing.assert_array_equal(kept_pdfs, rebuilt_pdfs)
+    # another box, another number of threads: another kernel
+    assert kernels.make_step((11, 7, 7), 1, PARAMS)[0].stream_collide_kernel is not fresh.stream_collide_kernel
+    assert kernels.make_step(shape, 2, PARAMS)[0].stream_collide_kernel is not fresh.stream_collide_kernel

@@ -15,7 +15,9 @@ identity beside its result, written atomically (a temporary file in the same dir
 then :func:`os.replace`). :func:`read_result` answers only for a file whose identity is
 the one asked for and whose result has the shape of a successful run; anything else
 (another run's file under this name, a hand-edited or truncated file) reads as absent,
-so the run is made again.
+so the run is made again.  The packings the bed runs generate are kept in the same way
+in :func:`packing_directory` (:mod:`validation.beds.store`), so that a case is packed once
+for all its resolutions and backends.
 """
 
 from __future__ import annotations
@@ -47,6 +49,8 @@ __all__ = [
     "distribution_versions",
     "git_commit",
     "imported_modules",
+    "modules_version",
+    "packing_directory",
     "read_result",
     "run_identity",
     "write_result",
@@ -62,6 +66,15 @@ FIRST_PARTY = ("sph", "reference", "validation", "reports")
 def default_cache_dir() -> Path:
     """``$MPBED_CACHE_DIR`` if set, else ``cache/`` in the current directory."""
     return Path(os.environ.get(CACHE_ENV_VAR, "cache"))
+
+
+def packing_directory(cache_dir: str | os.PathLike[str]) -> Path:
+    """Where the cache ``cache_dir`` keeps its generated packings (:mod:`validation.beds.store`).
+
+    >>> packing_directory("cache").as_posix()
+    'cache/packings'
+    """
+    return Path(cache_dir) / "packings"
 
 
 # --- what a run imports ------------------------------------------------------------
@@ -241,6 +254,31 @@ def code_version(backend: Any = None, root: Path = REPO_ROOT) -> str:
         names = [".".join(path.relative_to(root).with_suffix("").parts)
                  for package in ("sph", "reference", "validation") for path in sorted((root / package).rglob("*.py"))]
         files, others = imported_modules([n.removesuffix(".__init__") for n in names], root)
+    return _versioned(version, files, others)
+
+
+def modules_version(modules: Iterable[str], root: Path = REPO_ROOT) -> str:
+    """The version of the code that the first-party ``modules`` execute, as :func:`code_version` forms it.
+
+    For what is cached beside the runs and is computed by a few modules of its own (the
+    generated packings of :mod:`validation.beds.store`): the hash over those modules'
+    sources, what they import in turn, and the installed versions of the distributions
+    they import.
+
+    >>> modules_version(["validation.beds.packing"]) == modules_version(["validation.beds.packing"])
+    True
+    >>> modules_version(["validation.beds.packing"]) == modules_version(["validation.beds.porosity"])
+    False
+    """
+    try:
+        version = importlib.metadata.version(PACKAGE_NAME)
+    except importlib.metadata.PackageNotFoundError:
+        version = "0+unknown"
+    files, others = imported_modules(list(modules), root)
+    return _versioned(version, files, others)
+
+
+def _versioned(version: str, files: Mapping[str, Path], others: set[str]) -> str:
     digest = hashlib.sha256()
     for name in sorted(files):
         digest.update(name.encode() + b"\0" + files[name].read_bytes() + b"\0")

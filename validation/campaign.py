@@ -48,11 +48,13 @@ from typing import Any
 import pandas as pd
 
 from validation.backends import BACKENDS, Backend, supports
+from validation.beds.store import packings_stored_in
 from validation.cache import (
     cache_key,
     code_version,
     default_cache_dir,
     git_commit,
+    packing_directory,
     read_result,
     run_identity,
     write_result,
@@ -112,8 +114,10 @@ def _execute(backend: Backend, case: Case, resolution: float) -> dict[str, Any]:
     return {"status": "ok", "error": None, **quantities}
 
 
-def _execute_in_worker(backend: Backend, case: Case, resolution: float, threads_per_run: int | None) -> dict[str, Any]:
-    """What a campaign runs in its worker: :func:`_execute` with the run's numba threads limited.
+def _execute_in_worker(backend: Backend, case: Case, resolution: float, threads_per_run: int | None,
+                       packing_dir: str | None = None) -> dict[str, Any]:
+    """What a campaign runs in its worker: :func:`_execute` with the run's numba threads limited
+    and the generated packings stored in ``packing_dir`` (:func:`validation.beds.store.packings_stored_in`).
 
     Adds ``numba_threads`` (the threads the run's parallel loops had), ``worker``
     (``host:pid``) and ``worker_code_version`` (:func:`validation.cache.code_version` of
@@ -122,7 +126,8 @@ def _execute_in_worker(backend: Backend, case: Case, resolution: float, threads_
     """
     threads = _limit_numba_threads(threads_per_run)
     version = _worker_code_version(backend)
-    result = _execute(backend, case, resolution)
+    with packings_stored_in(packing_dir):
+        result = _execute(backend, case, resolution)
     result.update(numba_threads=threads, worker=f"{socket.gethostname()}:{os.getpid()}", worker_code_version=version)
     return result
 
@@ -316,7 +321,8 @@ def run_campaign(
                     _process_pool(os.cpu_count())
                 )
             futures = {
-                executor.submit(_execute_in_worker, backend, case, resolution, threads_per_run):
+                executor.submit(_execute_in_worker, backend, case, resolution, threads_per_run,
+                                str(packing_directory(cache).resolve())):
                     (index, case, backend.name, resolution, key)
                 for index, backend, case, resolution, key in pending
             }
@@ -376,7 +382,8 @@ def cached_run(backend: Backend, case: Case, resolution: float, cache_dir: str |
         cached = read_result(cache / f"{key}.json", identity)
         if cached is not None:
             return cached, True
-    result = _execute(backend, case, resolution)
+    with packings_stored_in(packing_directory(cache) if use_cache else None):
+        result = _execute(backend, case, resolution)
     if result["status"] == "ok":
         result["git_commit"] = git_commit()
         if use_cache:

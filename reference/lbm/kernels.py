@@ -13,6 +13,7 @@ lbmpy is imported inside the functions, so importing this module never needs it.
 """
 
 import warnings
+from collections import OrderedDict
 from dataclasses import replace
 from functools import lru_cache
 
@@ -92,6 +93,11 @@ def step_class():
     class _Step(LatticeBoltzmannStep):
         def _compile_macroscopic_setter_and_getter(self):
             return None, None
+
+        @property
+        def stream_collide_kernel(self):
+            # lbmpy keeps its kernels in a private list: one, for the stream-collide order
+            return self._lbmKernels[0]
 
         def set_pdf_fields_from_macroscopic_values(self):
             # equilibrium at rest, rho = 1; zero-centred PDFs store f - w
@@ -185,17 +191,54 @@ def periodic_axes(solid):
     return tuple(not (solid.take(0, axis=a).all() and solid.take(-1, axis=a).all()) for a in range(solid.ndim))
 
 
+#: The fixed-size stream-collide kernels this process built, by (box shape, threads, vector
+#: code), the latest used last; at most FIXED_SIZE_KERNELS_KEPT, each a compiled function
+#: and its syntax tree (about 2 MB of resident memory each, measured over ten 3D boxes:
+#: docs/2026-12-25-setup-costs.md).  A campaign runs the costliest first, so the runs of
+#: one box (the packings of one D/d_p at one resolution) come close together.
+_fixed_size_kernels = OrderedDict()
+FIXED_SIZE_KERNELS_KEPT = 32
+
+
 def make_step(shape, n_threads, kernel_params, fixed_loop_sizes=True, vectorise=True, periodicity=True,
                target="cpu"):
+    """lbmpy's step for a box of ``shape`` cells (see the module's docstring) and its omega_even symbol.
+
+    On the CPU a fixed-size kernel is built once per box shape, threads and vector code in a
+    process, and reused by later steps of that box: generating it (sympy and pystencils'
+    code generation) took 2.3 s of a 9.2 s run of the D/d_p = 7.5 bed at 12 voxels per
+    d_p in a warm process, about 4 s where pystencils' disk cache did not hold the
+    compiled module yet.  Boxes repeat: the lattice positions of an array
+    run, and the packings of one D/d_p and length at one resolution
+    (docs/2026-12-25-setup-costs.md).  The kernel takes the relaxation rates and the force
+    as parameters (:func:`lb_config`), and a reused one is checked against the step's PDF
+    field (shape, strides, type), so that reuse cannot run it on another layout.
+    """
     LatticeBoltzmannStep = step_class()
 
     config, omega_even = lb_config(len(shape))
-    if fixed_loop_sizes or target == "gpu":
-        # compiled per box shape (C++ compile ~10 s, cached on disk by pystencils; on the
-        # GPU by NVRTC, for which the free-size kernel below is not built)
+    if (fixed_loop_sizes or target == "gpu") and target != "cpu":
+        # compiled by NVRTC, not reused: the GPU target has not been measured with reuse
         step = LatticeBoltzmannStep(domain_size=tuple(shape), periodicity=periodicity,
                                     lbm_config=config, config=kernel_config(n_threads, vectorise, target),
                                     kernel_params=kernel_params)
+    elif fixed_loop_sizes:
+        key = (tuple(int(n) for n in shape), int(n_threads), bool(vectorise))
+        kept = _fixed_size_kernels.get(key)
+        step = LatticeBoltzmannStep(domain_size=tuple(shape), periodicity=periodicity,
+                                    lbm_kernel=None if kept is None else kept[0],
+                                    lbm_config=config, config=kernel_config(n_threads, vectorise, target),
+                                    kernel_params=kernel_params)
+        field = step.data_handling.fields[step.pdf_array_name]
+        if kept is None:
+            _fixed_size_kernels[key] = (step.stream_collide_kernel, field)
+            while len(_fixed_size_kernels) > FIXED_SIZE_KERNELS_KEPT:
+                _fixed_size_kernels.popitem(last=False)
+        else:
+            if kept[1] != field:
+                raise RuntimeError(f"the kept kernel of box {key[0]} was built for the PDF field {kept[1]!r}, "
+                                   f"not this step's {field!r}: reference.lbm.kernels.make_step needs a look")
+            _fixed_size_kernels.move_to_end(key)
     else:
         step = LatticeBoltzmannStep(domain_size=tuple(shape), periodicity=periodicity,
                                     lbm_kernel=free_size_kernel(len(shape), n_threads, vectorise),

@@ -11,6 +11,8 @@ divides its periodic box (:func:`sph_lattice`).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from contextvars import ContextVar
 from dataclasses import dataclass
 from typing import Any
 
@@ -25,6 +27,14 @@ __all__ = ["BedGeometry", "SEED_PACKING_RESOLUTION", "SPHLattice", "case_packing
 #: Particles across the bed diameter of the seed's beds: L0 = 6.25 um in D = 200 um
 #: (Navvab Kashani et al., Table 2); the SPH backend's seed resolution for a bed.
 SEED_PACKING_RESOLUTION = 32.0
+
+#: Where :func:`case_packing` takes a generated packing from: None, generate it; or a function
+#: (generator name, arguments, make) -> Packing that may read it from a store instead
+#: (:func:`validation.beds.store.packings_stored_in` sets it).  A hook here rather than an
+#: import of the store, so that a run's code version does not take in the store's code.
+#: Per context, not per process: a dask worker runs its tasks in threads.
+packing_source: ContextVar[Callable[[str, dict, Callable[[], Any]], Any] | None] = ContextVar(
+    "packing_source", default=None)
 
 
 def minimum_periodic_cells(h_over_spacing: float = 1.5) -> int:
@@ -46,7 +56,9 @@ def case_packing(case: PackedBed) -> tuple[Any, str]:
 
     A CSV bed as the file gives it; otherwise ``random_packing(D/d_p, d_p, L, seed)`` with
     L = ``length_in_particle_diameters`` d_p exactly: the same spheres for every backend
-    and every resolution.
+    and every resolution (taken from :data:`packing_source` where one is set: a run
+    through the cache reads it from the store of generated packings,
+    :mod:`validation.beds.store`).
     """
     if case.sphere_centres_csv:
         packing = packing_from_csv(case.sphere_centres_csv)
@@ -55,7 +67,13 @@ def case_packing(case: PackedBed) -> tuple[Any, str]:
                              f"bed_diameter = {case.bed_diameter:g} m")
         return packing, f"CSV bed, length {packing.length / packing.mean_particle_diameter:.3g} dp"
     dp = case.particle_diameter
-    packing = random_packing(case.diameter_ratio, dp, case.length_in_particle_diameters * dp, case.packing_seed)
+    arguments = {"d_ratio": float(case.diameter_ratio), "particle_diameter": float(dp),
+                 "length": float(case.length_in_particle_diameters * dp), "seed": int(case.packing_seed)}
+    source = packing_source.get()
+    if source is None:
+        packing = random_packing(**arguments)
+    else:
+        packing = source("random_packing", arguments, lambda: random_packing(**arguments))
     return packing, f"generated bed, length {case.length_in_particle_diameters:.3g} dp (seed {case.packing_seed})"
 
 
