@@ -217,8 +217,8 @@ def make_step(shape, n_threads, kernel_params, fixed_loop_sizes=True, vectorise=
     LatticeBoltzmannStep = step_class()
 
     config, omega_even = lb_config(len(shape))
-    if (fixed_loop_sizes or target == "gpu") and target != "cpu":
-        # compiled by NVRTC, not reused: the GPU target has not been measured with reuse
+    if target != "cpu":
+        # fixed sizes always, compiled by NVRTC, not kept: the GPU target has not been measured with reuse
         step = LatticeBoltzmannStep(domain_size=tuple(shape), periodicity=periodicity,
                                     lbm_config=config, config=kernel_config(n_threads, vectorise, target),
                                     kernel_params=kernel_params)
